@@ -1,0 +1,101 @@
+cmake_minimum_required(VERSION 3.16)
+project(fathom VERSION 0.1.0 LANGUAGES C CXX)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(FATHOM_BUILD_TESTS "Build the tests" ON)
+option(FATHOM_BUILD_BENCH "Build the benchmarks" ON)
+
+include(GNUInstallDirs)
+set(FATHOM_INSTALL_PLUGIN_DIR "${CMAKE_INSTALL_LIBDIR}/fathom/plugins")
+set(FATHOM_PLUGIN_OUTPUT_DIR "${CMAKE_BINARY_DIR}/plugins")
+set(CMAKE_LIBRARY_OUTPUT_DIRECTORY "${FATHOM_PLUGIN_OUTPUT_DIR}")
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bin")
+
+# --- Dependencies (Debian packages; scripts/setup.sh installs them).
+find_package(PkgConfig REQUIRED)
+# Bullet must be the double-precision build: mixing it with the float build is
+# a silent ABI error, so refuse anything that does not define BT_USE_DOUBLE_PRECISION.
+pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
+if(NOT BULLET_CFLAGS MATCHES "BT_USE_DOUBLE_PRECISION")
+  message(FATAL_ERROR "bullet-float64 found (${BULLET_CFLAGS}) but it does not define BT_USE_DOUBLE_PRECISION: "
+                      "fathom needs Debian's double-precision Bullet (libbullet-dev).")
+endif()
+pkg_check_modules(URDFDOM REQUIRED IMPORTED_TARGET urdfdom)
+pkg_check_modules(TINYXML2 REQUIRED IMPORTED_TARGET tinyxml2)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(assimp REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(Threads REQUIRED)
+
+# --- SDK: the plugin ABI and its header-only C++ wrapper.
+add_library(fathom_sdk INTERFACE)
+add_library(fathom::sdk ALIAS fathom_sdk)
+target_include_directories(fathom_sdk INTERFACE
+  $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(fathom_sdk INTERFACE $<BUILD_INTERFACE:Eigen3::Eigen>)
+set_target_properties(fathom_sdk PROPERTIES EXPORT_NAME sdk)
+include(cmake/FathomPlugin.cmake)
+
+# --- Engine library.
+add_library(fathom_sim STATIC
+  sim/csv_log.cc
+  sim/frames.cc
+  sim/plugin_loader.cc
+  sim/rigid_body.cc
+  sim/simulation.cc
+  sim/suggest.cc
+  sim/vehicle_model.cc
+  sim/world_loader.cc)
+target_include_directories(fathom_sim PUBLIC ${CMAKE_SOURCE_DIR})
+target_link_libraries(fathom_sim
+  PUBLIC fathom_sdk Eigen3::Eigen PkgConfig::BULLET
+  PRIVATE PkgConfig::URDFDOM PkgConfig::TINYXML2 assimp::assimp ${CMAKE_DL_LIBS})
+target_compile_definitions(fathom_sim PRIVATE
+  FATHOM_BUILD_PLUGIN_DIR="${FATHOM_PLUGIN_OUTPUT_DIR}"
+  FATHOM_INSTALL_PLUGIN_DIR="${CMAKE_INSTALL_PREFIX}/${FATHOM_INSTALL_PLUGIN_DIR}")
+target_compile_options(fathom_sim PRIVATE -Wall -Wextra)
+
+# --- Built-in plugins: built and loaded exactly like third-party ones.
+fathom_add_plugin(scripted_wrench plugins/scripted_wrench/scripted_wrench.cc)
+
+set(FATHOM_PLUGINS scripted_wrench)
+
+# --- The CLI.
+add_executable(fathom
+  app/args.cc
+  app/main.cc
+  app/plugins_command.cc
+  app/run_command.cc)
+target_link_libraries(fathom PRIVATE fathom_sim nlohmann_json::nlohmann_json)
+target_compile_definitions(fathom PRIVATE FATHOM_VERSION="${PROJECT_VERSION}")
+target_compile_options(fathom PRIVATE -Wall -Wextra)
+add_dependencies(fathom ${FATHOM_PLUGINS})
+
+# --- Install: CLI, plugins, SDK headers and the CMake package.
+include(CMakePackageConfigHelpers)
+install(TARGETS fathom RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS ${FATHOM_PLUGINS} LIBRARY DESTINATION ${FATHOM_INSTALL_PLUGIN_DIR})
+install(DIRECTORY include/fathom DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(TARGETS fathom_sdk EXPORT fathomTargets)
+install(EXPORT fathomTargets NAMESPACE fathom:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/fathom)
+configure_package_config_file(cmake/fathomConfig.cmake.in "${CMAKE_BINARY_DIR}/fathomConfig.cmake"
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/fathom
+  PATH_VARS FATHOM_INSTALL_PLUGIN_DIR)
+write_basic_package_version_file("${CMAKE_BINARY_DIR}/fathomConfigVersion.cmake"
+  VERSION ${PROJECT_VERSION} COMPATIBILITY SameMinorVersion)
+install(FILES "${CMAKE_BINARY_DIR}/fathomConfig.cmake" "${CMAKE_BINARY_DIR}/fathomConfigVersion.cmake"
+  cmake/FathomPlugin.cmake DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/fathom)
+
+if(FATHOM_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,53 @@
+// fathom — underwater-vehicle simulator. `fathom help` lists the commands.
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "app/commands.h"
+#include "app/exit_codes.h"
+#include "sim/error.h"
+#include "sim/suggest.h"
+
+#ifndef FATHOM_VERSION
+#define FATHOM_VERSION "0.0.0"
+#endif
+
+namespace {
+
+const char* kUsage =
+    "usage: fathom COMMAND [args]\n\n"
+    "commands:\n"
+    "  run WORLD [options]   run a world headless, write logs and summary.json (fathom run --help)\n"
+    "  plugins [NAME]        list the plugins on the search path with their parameters\n"
+    "  version               print the version\n\n"
+    "exit codes: 0 ok, 2 bad input, 3 the simulation diverged, 4 a plugin failed while running, 1 internal error\n";
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::vector<std::string> args(argv + 1, argv + argc);
+  if (args.empty() || args[0] == "help" || args[0] == "--help" || args[0] == "-h") {
+    std::cout << kUsage;
+    return args.empty() ? fathom::kExitBadInput : fathom::kExitOk;
+  }
+  const std::string cmd = args[0];
+  args.erase(args.begin());
+  try {
+    if (cmd == "run") return fathom::RunCommand(args);
+    if (cmd == "plugins") return fathom::PluginsCommand(args);
+    if (cmd == "version" || cmd == "--version") {
+      std::cout << "fathom " << FATHOM_VERSION << "\n";
+      return fathom::kExitOk;
+    }
+    std::cerr << "fathom: unknown command '" << cmd << "'"
+              << fathom::DidYouMean(cmd, {"run", "plugins", "version", "help"}) << "\n"
+              << kUsage;
+    return fathom::kExitBadInput;
+  } catch (const fathom::InputError& e) {
+    std::cerr << "fathom: error: " << e.what() << "\n";
+    return fathom::kExitBadInput;
+  } catch (const std::exception& e) {
+    std::cerr << "fathom: internal error: " << e.what() << "\n";
+    return fathom::kExitInternal;
+  }
+}

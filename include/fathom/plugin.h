@@ -1,0 +1,178 @@
+/*
+ * fathom plugin ABI, version 1 (plain C; no STL, no exceptions cross it).
+ *
+ * A plugin is a shared library exporting exactly one symbol:
+ *
+ *     const fathom_plugin_desc* fathom_plugin_entry(void);
+ *
+ * returning a descriptor that lives as long as the library is loaded. The host
+ * refuses the library (naming the file) if `abi_version` differs from
+ * FATHOM_ABI_VERSION or `struct_size` from sizeof(fathom_plugin_desc): a stale
+ * .so fails at load time, never with silently wrong numbers.
+ *
+ * Data moves through a per-vehicle bus of named double arrays ("signals", see
+ * <fathom/signals.h>); the host hands out stable pointers at configure time,
+ * so a step costs no lookups. Everything is marine convention: world NED,
+ * body FRD at the body origin, SI units, radians.
+ *
+ * Most authors never see this header: <fathom/plugin.hpp> wraps it in C++.
+ */
+#ifndef FATHOM_PLUGIN_H_
+#define FATHOM_PLUGIN_H_
+
+#include <stddef.h>
+#include <stdint.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define FATHOM_ABI_VERSION 1u
+
+#if defined(_WIN32)
+#define FATHOM_EXPORT __declspec(dllexport)
+#else
+#define FATHOM_EXPORT __attribute__((visibility("default")))
+#endif
+
+/* The kind fixes the step phase a plugin runs in (ARCHITECTURE.md, "The step"). */
+typedef enum fathom_kind {
+  FATHOM_KIND_SENSOR = 1,      /* phase 1: true state -> measured state          */
+  FATHOM_KIND_GUIDANCE = 2,    /* phase 2: mission -> references                 */
+  FATHOM_KIND_CONTROLLER = 3,  /* phase 3: references + measurement -> wrench    */
+  FATHOM_KIND_ALLOCATOR = 4,   /* phase 4: wrench -> thruster commands           */
+  FATHOM_KIND_ACTUATOR = 5,    /* phase 5: thruster commands -> body wrench      */
+  FATHOM_KIND_ENVIRONMENT = 6  /* phase 6: hydrodynamics, restoring, current ... */
+} fathom_kind;
+
+/* One parameter as written in the world file, flattened: an attribute of
+ * <plugin> is key "name"; <gain kp="1"/> inside it is key "gain.kp"; the text of
+ * <Q>1 2 3</Q> is key "Q"; deeper nesting joins with '.'. `index` is the
+ * occurrence of the top-level child element among its same-named siblings
+ * (0 for the first <sine>, 1 for the second ...), so repeated groups can be told
+ * apart; `line` is the world-file line, for error messages. */
+typedef struct fathom_param {
+  const char* key;
+  const char* value;
+  int32_t line;
+  int32_t index;
+} fathom_param;
+
+/* A parameter a plugin accepts, as `fathom plugins` lists it. `type` is one of
+ * "double", "int", "bool", "string", "vector" (whitespace-separated doubles;
+ * `size` > 0 fixes the count, 0 means any count). default_value NULL means
+ * required. The host validates names and types before configure is called. */
+typedef struct fathom_param_info {
+  const char* name;
+  const char* type;
+  int32_t size;
+  const char* default_value;
+  const char* unit;
+  const char* help;
+} fathom_param_info;
+
+/* Static facts about the vehicle, marine convention (body FRD at the origin). */
+typedef struct fathom_vehicle_info {
+  const char* name;
+  const char* model_path;  /* absolute path of the URDF */
+  double mass;             /* kg, all links */
+  double cog[3];           /* centre of gravity in body FRD, m */
+  double inertia_cog[9];   /* inertia about the CoG, body FRD axes, row-major, kg m^2 */
+  double mrb[36];          /* rigid-body mass matrix M_RB about the origin, row-major */
+} fathom_vehicle_info;
+
+typedef struct fathom_world_info {
+  const char* name;
+  const char* world_path;  /* absolute path of the world file */
+  double step;             /* physics step, s */
+  double duration;         /* s */
+  double gravity;          /* m/s^2, along NED +z */
+  double water_density;    /* kg/m^3 */
+  uint64_t seed;           /* world seed */
+} fathom_world_info;
+
+/* A rigid sub-frame of the vehicle (a URDF link), pose in body FRD. For links
+ * below a non-fixed joint, the pose at joint position zero and the joint axis
+ * (body FRD, unit) are given; axis is zero for fixed links. */
+typedef struct fathom_link_info {
+  double xyz[3];
+  double R[9];   /* rotation link -> body FRD, row-major */
+  double axis[3];
+} fathom_link_info;
+
+/* What the host offers a plugin instance. Valid from create to destroy. */
+typedef struct fathom_host {
+  uint32_t struct_size;
+  void* ctx;
+  const fathom_world_info* world;
+  const fathom_vehicle_info* vehicle;  /* NULL for world-level plugins */
+  uint64_t seed;                       /* per-instance seed derived from the world seed */
+  /* DOFs this instance owns (controllers): owned[i] != 0 for X Y Z K M N. */
+  int32_t owned[6];
+
+  /* Get or create a bus signal of `size` doubles (zero-initialised). The pointer
+   * stays valid for the instance's lifetime. Returns NULL and records an error
+   * if the signal exists with another size. */
+  double* (*signal)(void* ctx, const char* name, int32_t size);
+  /* Size of an existing signal, or -1. */
+  int32_t (*signal_size)(void* ctx, const char* name);
+  /* Add a log column whose value is read from *value at each log row. */
+  int32_t (*log_column)(void* ctx, const char* name, const double* value);
+  /* Report a scalar metric into summary.json (call from finish). */
+  void (*metric)(void* ctx, const char* name, double value);
+  /* Record an error; `key` may be NULL, `line` 0 (then the host uses the line
+   * of the <plugin> element). The host adds the world file and plugin name. */
+  void (*error)(void* ctx, const char* key, int32_t line, const char* message);
+  /* Warnings go to stderr with the plugin's name. */
+  void (*warn)(void* ctx, const char* message);
+  /* Link pose by URDF link name; returns 0 when unknown. */
+  int32_t (*link)(void* ctx, const char* link_name, fathom_link_info* out);
+  /* Link name of a URDF joint's child; NULL when unknown. */
+  const char* (*joint_child)(void* ctx, const char* joint_name);
+  /* The URDF's <gazebo> blocks, raw XML, index 0..n-1; NULL past the end. */
+  const char* (*model_block)(void* ctx, int32_t index);
+} fathom_host;
+
+typedef struct fathom_step_info {
+  double t;      /* simulated time at the start of this step, s */
+  double dt;     /* time since this plugin's previous step (1/rate), s */
+  uint64_t step; /* physics step counter */
+  /* Controllers: this instance's private 6-wrench output (X Y Z K M N, body FRD,
+   * at the origin). It holds its value between updates (zero-order hold); the
+   * host copies the owned components into the bus signal "tau". NULL otherwise. */
+  double* wrench_out;
+} fathom_step_info;
+
+typedef struct fathom_plugin_desc {
+  uint32_t abi_version; /* FATHOM_ABI_VERSION */
+  uint32_t struct_size; /* sizeof(fathom_plugin_desc) */
+  const char* name;
+  const char* version;
+  int32_t kind;         /* fathom_kind */
+  const char* summary;  /* one line */
+  /* Controllers: DOFs owned when the world file gives no dofs= (e.g. "z" or
+   * "u v yaw" or "all"); NULL or "" for other kinds. */
+  const char* default_dofs;
+  const fathom_param_info* params;
+  int32_t num_params;
+  /* Return an instance or NULL (after host->error). */
+  void* (*create)(const fathom_host* host);
+  /* Return 0 on success; nonzero after host->error. */
+  int32_t (*configure)(void* self, const fathom_param* params, int32_t num_params);
+  /* Back to the state right after configure. */
+  void (*reset)(void* self);
+  /* Return 0 on success; nonzero after host->error stops the run. */
+  int32_t (*step)(void* self, const fathom_step_info* info);
+  /* End of run: report metrics. May be NULL. */
+  void (*finish)(void* self);
+  void (*destroy)(void* self);
+} fathom_plugin_desc;
+
+typedef const fathom_plugin_desc* (*fathom_plugin_entry_fn)(void);
+#define FATHOM_PLUGIN_ENTRY_SYMBOL "fathom_plugin_entry"
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* FATHOM_PLUGIN_H_ */

@@ -1,0 +1,382 @@
+// Header-only C++ wrapper over the C plugin ABI (<fathom/plugin.h>).
+//
+// A plugin is a class with
+//   static std::vector<fathom::ParamSpec> Parameters();   // or FATHOM_PARAMS(...)
+//   void Configure(const fathom::Params& params, fathom::Host& host);
+//   void Reset();                                         // optional
+//   void Step(const fathom::StepInfo& info);
+//   void Finish(fathom::Host& host);                       // optional
+// and one line registering it:
+//   FATHOM_PLUGIN(MyPlugin, "my_plugin", FATHOM_KIND_ENVIRONMENT, "1.0.0", "what it does");
+// Exceptions never cross the ABI: anything thrown from Configure or Step is
+// reported through the host with the key and line it names, and the run stops.
+// Controllers have a shorter form in <fathom/controller.h>.
+#ifndef FATHOM_PLUGIN_HPP_
+#define FATHOM_PLUGIN_HPP_
+
+#include <fathom/plugin.h>
+#include <fathom/signals.h>
+
+#include <array>
+#include <charconv>
+#include <cmath>
+#include <cstdlib>
+#include <cstring>
+#include <map>
+#include <memory>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <type_traits>
+#include <utility>
+#include <vector>
+
+namespace fathom {
+
+// An error about one parameter; the host prints file, line, plugin and key.
+class ParamError : public std::runtime_error {
+ public:
+  ParamError(std::string key, int line, const std::string& message)
+      : std::runtime_error(message), key_(std::move(key)), line_(line) {}
+  const std::string& key() const { return key_; }
+  int line() const { return line_; }
+
+ private:
+  std::string key_;
+  int line_;
+};
+
+// One accepted parameter, as listed by `fathom plugins`.
+struct ParamSpec {
+  std::string name;
+  std::string type;  // double | int | bool | string | vector
+  int size = 0;      // vector: element count, 0 = any
+  std::string default_value;
+  bool required = false;
+  std::string unit;
+  std::string help;
+};
+
+inline ParamSpec Param(std::string name, std::string type, std::string default_value,
+                       std::string unit, std::string help, int size = 0) {
+  ParamSpec s;
+  s.name = std::move(name);
+  s.type = std::move(type);
+  s.size = size;
+  s.default_value = std::move(default_value);
+  s.unit = std::move(unit);
+  s.help = std::move(help);
+  return s;
+}
+inline ParamSpec RequiredParam(std::string name, std::string type, std::string unit,
+                               std::string help, int size = 0) {
+  ParamSpec s = Param(std::move(name), std::move(type), "", std::move(unit), std::move(help), size);
+  s.required = true;
+  return s;
+}
+
+inline std::string FormatDouble(double v) {
+  char buf[32];
+  auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, r.ptr);
+}
+
+namespace detail {
+inline bool ParseDouble(const std::string& s, double* out) {
+  const char* b = s.c_str();
+  while (*b == ' ' || *b == '\t' || *b == '\n' || *b == '\r') ++b;
+  if (*b == '\0') return false;
+  char* end = nullptr;
+  double v = std::strtod(b, &end);
+  while (*end == ' ' || *end == '\t' || *end == '\n' || *end == '\r') ++end;
+  if (*end != '\0' || !std::isfinite(v)) return false;
+  *out = v;
+  return true;
+}
+inline bool ParseVector(const std::string& s, std::vector<double>* out) {
+  out->clear();
+  std::istringstream in(s);
+  std::string tok;
+  while (in >> tok) {
+    double v;
+    if (!ParseDouble(tok, &v)) return false;
+    out->push_back(v);
+  }
+  return true;
+}
+}  // namespace detail
+
+// The parameters of one plugin element, flattened (see fathom_param).
+class Params {
+ public:
+  struct Entry {
+    std::string key, value;
+    int line = 0, index = 0;
+  };
+  Params() = default;
+  Params(const fathom_param* p, int n, int element_line = 0) : line_(element_line) {
+    for (int i = 0; i < n; ++i) entries_.push_back({p[i].key, p[i].value, p[i].line, p[i].index});
+  }
+
+  bool Has(const std::string& key) const { return Find(key) != nullptr; }
+  int Line(const std::string& key) const {
+    const Entry* e = Find(key);
+    return e ? e->line : line_;
+  }
+  int line() const { return line_; }
+  const std::vector<Entry>& entries() const { return entries_; }
+
+  std::string String(const std::string& key, const std::string& def = "") const {
+    const Entry* e = Find(key);
+    return e ? e->value : def;
+  }
+  double Double(const std::string& key, double def) const {
+    const Entry* e = Find(key);
+    if (!e) return def;
+    double v;
+    if (!detail::ParseDouble(e->value, &v))
+      throw ParamError(key, e->line, "expected a number, got '" + e->value + "'");
+    return v;
+  }
+  double RequiredDouble(const std::string& key) const {
+    Require(key);
+    return Double(key, 0.0);
+  }
+  int Int(const std::string& key, int def) const {
+    double v = Double(key, def);
+    if (v != std::floor(v) || std::fabs(v) > 2e9)
+      throw ParamError(key, Line(key), "expected an integer, got '" + String(key) + "'");
+    return static_cast<int>(v);
+  }
+  bool Bool(const std::string& key, bool def) const {
+    const Entry* e = Find(key);
+    if (!e) return def;
+    if (e->value == "true" || e->value == "1") return true;
+    if (e->value == "false" || e->value == "0") return false;
+    throw ParamError(key, e->line, "expected true or false, got '" + e->value + "'");
+  }
+  // size 0: any count (at least one number).
+  std::vector<double> Vector(const std::string& key, std::vector<double> def, int size = 0) const {
+    const Entry* e = Find(key);
+    if (!e) return def;
+    std::vector<double> v;
+    if (!detail::ParseVector(e->value, &v) || v.empty())
+      throw ParamError(key, e->line, "expected numbers separated by spaces, got '" + e->value + "'");
+    if (size > 0 && static_cast<int>(v.size()) != size)
+      throw ParamError(key, e->line,
+                       "expected " + std::to_string(size) + " numbers, got " + std::to_string(v.size()));
+    return v;
+  }
+  void Require(const std::string& key) const {
+    if (!Has(key)) throw ParamError(key, line_, "required parameter '" + key + "' is missing");
+  }
+  // Range check helper: throws naming the key.
+  void Check(bool ok, const std::string& key, const std::string& expected) const {
+    if (!ok) throw ParamError(key, Line(key), "expected " + expected + ", got '" + String(key) + "'");
+  }
+
+  // The repeated child elements <name ...> in document order, each as a Params
+  // whose keys have the "name." prefix removed.
+  std::vector<Params> Groups(const std::string& name) const {
+    std::map<int, Params> by_index;
+    const std::string prefix = name + ".";
+    for (const Entry& e : entries_) {
+      if (e.key.compare(0, prefix.size(), prefix) != 0 && e.key != name) continue;
+      Params& g = by_index[e.index];
+      if (g.entries_.empty()) g.line_ = e.line;
+      Entry sub = e;
+      sub.key = e.key == name ? "" : e.key.substr(prefix.size());
+      g.entries_.push_back(sub);
+    }
+    std::vector<Params> out;
+    for (auto& kv : by_index) out.push_back(std::move(kv.second));
+    return out;
+  }
+
+ private:
+  const Entry* Find(const std::string& key) const {
+    for (const Entry& e : entries_)
+      if (e.key == key) return &e;
+    return nullptr;
+  }
+  std::vector<Entry> entries_;
+  int line_ = 0;
+};
+
+struct LinkInfo {
+  double xyz[3];
+  double R[9];
+  double axis[3];
+};
+
+// The host as a plugin sees it.
+class Host {
+ public:
+  explicit Host(const fathom_host* h) : h_(h) {}
+  double* Signal(const char* name, int size) const {
+    double* p = h_->signal(h_->ctx, name, size);
+    if (!p)
+      throw std::runtime_error(std::string("bus signal '") + name + "' exists with another size than " +
+                               std::to_string(size));
+    return p;
+  }
+  int SignalSize(const char* name) const { return h_->signal_size(h_->ctx, name); }
+  void LogColumn(const std::string& name, const double* value) const {
+    if (h_->log_column(h_->ctx, name.c_str(), value) != 0)
+      throw std::runtime_error("log column '" + name + "' is already taken");
+  }
+  void Metric(const std::string& name, double value) const { h_->metric(h_->ctx, name.c_str(), value); }
+  void Warn(const std::string& message) const { h_->warn(h_->ctx, message.c_str()); }
+  bool Link(const std::string& name, LinkInfo* out) const {
+    fathom_link_info li;
+    if (!h_->link(h_->ctx, name.c_str(), &li)) return false;
+    std::memcpy(out, &li, sizeof li);
+    return true;
+  }
+  const char* JointChild(const std::string& joint) const { return h_->joint_child(h_->ctx, joint.c_str()); }
+  std::vector<std::string> ModelBlocks() const {
+    std::vector<std::string> out;
+    for (int i = 0;; ++i) {
+      const char* b = h_->model_block(h_->ctx, i);
+      if (!b) break;
+      out.emplace_back(b);
+    }
+    return out;
+  }
+  uint64_t seed() const { return h_->seed; }
+  bool owns(int dof) const { return h_->owned[dof] != 0; }
+  const fathom_world_info& world() const { return *h_->world; }
+  const fathom_vehicle_info* vehicle() const { return h_->vehicle; }
+  const fathom_host* raw() const { return h_; }
+
+ private:
+  const fathom_host* h_;
+};
+
+struct StepInfo {
+  double t;
+  double dt;
+  uint64_t step;
+  double* wrench_out;  // controllers only
+};
+
+namespace detail {
+
+template <class T, class = void>
+struct HasReset : std::false_type {};
+template <class T>
+struct HasReset<T, std::void_t<decltype(std::declval<T&>().Reset())>> : std::true_type {};
+template <class T, class = void>
+struct HasFinish : std::false_type {};
+template <class T>
+struct HasFinish<T, std::void_t<decltype(std::declval<T&>().Finish(std::declval<Host&>()))>>
+    : std::true_type {};
+
+template <class T>
+struct Instance {
+  explicit Instance(const fathom_host* h) : host(h) {}
+  Host host;
+  T plugin;
+};
+
+inline void Report(const Host& host, const char* key, int line, const char* message) {
+  host.raw()->error(host.raw()->ctx, key, line, message);
+}
+
+template <class T>
+struct Adapter {
+  static void* Create(const fathom_host* h) {
+    try {
+      return new Instance<T>(h);
+    } catch (const std::exception& e) {
+      h->error(h->ctx, nullptr, 0, e.what());
+      return nullptr;
+    }
+  }
+  static int32_t Configure(void* self, const fathom_param* p, int32_t n) {
+    auto* in = static_cast<Instance<T>*>(self);
+    try {
+      in->plugin.Configure(Params(p, n), in->host);
+      return 0;
+    } catch (const ParamError& e) {
+      Report(in->host, e.key().c_str(), e.line(), e.what());
+    } catch (const std::exception& e) {
+      Report(in->host, nullptr, 0, e.what());
+    }
+    return 1;
+  }
+  static void Reset(void* self) {
+    if constexpr (HasReset<T>::value) static_cast<Instance<T>*>(self)->plugin.Reset();
+  }
+  static int32_t Step(void* self, const fathom_step_info* info) {
+    auto* in = static_cast<Instance<T>*>(self);
+    try {
+      in->plugin.Step(StepInfo{info->t, info->dt, info->step, info->wrench_out});
+      return 0;
+    } catch (const std::exception& e) {
+      Report(in->host, nullptr, 0, e.what());
+    }
+    return 1;
+  }
+  static void Finish(void* self) {
+    if constexpr (HasFinish<T>::value) {
+      auto* in = static_cast<Instance<T>*>(self);
+      try {
+        in->plugin.Finish(in->host);
+      } catch (const std::exception& e) {
+        Report(in->host, nullptr, 0, e.what());
+      }
+    }
+  }
+  static void Destroy(void* self) { delete static_cast<Instance<T>*>(self); }
+};
+
+// Owns the strings behind a descriptor's param table.
+struct DescStorage {
+  std::vector<ParamSpec> specs;
+  std::vector<fathom_param_info> infos;
+  fathom_plugin_desc desc{};
+};
+
+template <class T>
+const fathom_plugin_desc* Describe(const char* name, int kind, const char* version, const char* summary,
+                                   const char* default_dofs, std::vector<ParamSpec> (*params)()) {
+  static DescStorage* storage = [&] {
+    auto* s = new DescStorage;  // lives as long as the library
+    s->specs = params();
+    for (const ParamSpec& p : s->specs)
+      s->infos.push_back({p.name.c_str(), p.type.c_str(), p.size,
+                          p.required ? nullptr : p.default_value.c_str(), p.unit.c_str(), p.help.c_str()});
+    fathom_plugin_desc& d = s->desc;
+    d.abi_version = FATHOM_ABI_VERSION;
+    d.struct_size = sizeof(fathom_plugin_desc);
+    d.name = name;
+    d.version = version;
+    d.kind = kind;
+    d.summary = summary;
+    d.default_dofs = default_dofs;
+    d.params = s->infos.data();
+    d.num_params = static_cast<int32_t>(s->infos.size());
+    d.create = &Adapter<T>::Create;
+    d.configure = &Adapter<T>::Configure;
+    d.reset = &Adapter<T>::Reset;
+    d.step = &Adapter<T>::Step;
+    d.finish = &Adapter<T>::Finish;
+    d.destroy = &Adapter<T>::Destroy;
+    return s;
+  }();
+  return &storage->desc;
+}
+
+}  // namespace detail
+}  // namespace fathom
+
+// Register a plugin class (one per shared library). Controllers give the DOFs
+// they own when the world file does not say (e.g. "all", "z", "u v yaw").
+#define FATHOM_PLUGIN_DOFS(Type, name, kind, version, summary, dofs)                            \
+  extern "C" FATHOM_EXPORT const fathom_plugin_desc* fathom_plugin_entry(void) {                \
+    return ::fathom::detail::Describe<Type>(name, kind, version, summary, dofs, &Type::Parameters); \
+  }
+#define FATHOM_PLUGIN(Type, name, kind, version, summary) FATHOM_PLUGIN_DOFS(Type, name, kind, version, summary, "")
+
+#endif  // FATHOM_PLUGIN_HPP_

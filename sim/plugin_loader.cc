@@ -1,0 +1,150 @@
+#include "sim/plugin_loader.h"
+
+#include <dlfcn.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <cstring>
+#include <algorithm>
+#include <filesystem>
+#include <set>
+
+#include "sim/error.h"
+
+#ifndef FATHOM_BUILD_PLUGIN_DIR
+#define FATHOM_BUILD_PLUGIN_DIR ""
+#endif
+#ifndef FATHOM_INSTALL_PLUGIN_DIR
+#define FATHOM_INSTALL_PLUGIN_DIR ""
+#endif
+
+namespace fathom {
+namespace fs = std::filesystem;
+
+const char* KindName(int kind) {
+  switch (kind) {
+    case FATHOM_KIND_SENSOR: return "sensor";
+    case FATHOM_KIND_GUIDANCE: return "guidance";
+    case FATHOM_KIND_CONTROLLER: return "controller";
+    case FATHOM_KIND_ALLOCATOR: return "allocator";
+    case FATHOM_KIND_ACTUATOR: return "actuator";
+    case FATHOM_KIND_ENVIRONMENT: return "environment";
+    default: return "unknown";
+  }
+}
+
+std::vector<std::string> PluginLoader::DefaultSearchPath() {
+  std::vector<std::string> out;
+  if (const char* env = std::getenv("FATHOM_PLUGIN_PATH")) {
+    std::string s(env);
+    size_t start = 0;
+    while (start <= s.size()) {
+      const size_t colon = s.find(':', start);
+      const std::string part = s.substr(start, colon == std::string::npos ? std::string::npos : colon - start);
+      if (!part.empty()) out.push_back(part);
+      if (colon == std::string::npos) break;
+      start = colon + 1;
+    }
+  }
+  if (*FATHOM_BUILD_PLUGIN_DIR && fs::is_directory(FATHOM_BUILD_PLUGIN_DIR)) out.push_back(FATHOM_BUILD_PLUGIN_DIR);
+  char exe[4096];
+  const ssize_t n = readlink("/proc/self/exe", exe, sizeof exe - 1);
+  if (n > 0) {
+    exe[n] = '\0';
+    const fs::path p = fs::path(exe).parent_path().parent_path() / "lib" / "fathom" / "plugins";
+    if (fs::is_directory(p)) out.push_back(p.string());
+  }
+  if (*FATHOM_INSTALL_PLUGIN_DIR && fs::is_directory(FATHOM_INSTALL_PLUGIN_DIR)) out.push_back(FATHOM_INSTALL_PLUGIN_DIR);
+  // Drop duplicates, keep order.
+  std::vector<std::string> unique;
+  std::set<std::string> seen;
+  for (const std::string& d : out) {
+    std::error_code ec;
+    const std::string key = fs::weakly_canonical(d, ec).string();
+    if (seen.insert(key).second) unique.push_back(d);
+  }
+  return unique;
+}
+
+PluginLoader::PluginLoader(std::vector<std::string> search_path) : search_path_(std::move(search_path)) {}
+
+PluginLoader::~PluginLoader() {
+  for (auto& kv : cache_)
+    if (kv.second->handle) dlclose(kv.second->handle);
+}
+
+std::string PluginLoader::Resolve(const std::string& file, const std::string& base_dir) const {
+  const bool is_path = file.find('/') != std::string::npos || fs::path(file).extension() == ".so";
+  if (is_path) {
+    fs::path p(file);
+    if (p.is_relative()) p = fs::path(base_dir) / p;
+    if (!fs::is_regular_file(p)) throw InputError("plugin library not found: " + p.lexically_normal().string());
+    return p.lexically_normal().string();
+  }
+  std::string looked;
+  for (const std::string& dir : search_path_) {
+    for (const std::string& name : {"fathom_" + file + ".so", file + ".so", "lib" + file + ".so"}) {
+      const fs::path p = fs::path(dir) / name;
+      if (fs::is_regular_file(p)) return p.string();
+    }
+    looked += "\n  " + dir;
+  }
+  throw InputError("no plugin '" + file + "' on the search path (set FATHOM_PLUGIN_PATH to add folders); looked in:" +
+                   (looked.empty() ? std::string("\n  (no folders)") : looked));
+}
+
+const PluginLibrary& PluginLoader::Load(const std::string& path) {
+  auto it = cache_.find(path);
+  if (it != cache_.end()) return *it->second;
+  auto lib = std::make_unique<PluginLibrary>();
+  lib->path = path;
+  lib->handle = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
+  if (!lib->handle) throw InputError(path + ": cannot load plugin library: " + std::string(dlerror()));
+  dlerror();
+  void* sym = dlsym(lib->handle, FATHOM_PLUGIN_ENTRY_SYMBOL);
+  if (!sym) {
+    dlclose(lib->handle);
+    throw InputError(path + ": not a fathom plugin: it does not export '" FATHOM_PLUGIN_ENTRY_SYMBOL "'");
+  }
+  const fathom_plugin_desc* d = reinterpret_cast<fathom_plugin_entry_fn>(sym)();
+  std::string problem;
+  if (!d) {
+    problem = "its entry returned no descriptor";
+  } else if (d->abi_version != FATHOM_ABI_VERSION) {
+    problem = "it was built for plugin ABI version " + std::to_string(d->abi_version) + ", this fathom speaks version " +
+              std::to_string(FATHOM_ABI_VERSION) + ": rebuild it against this fathom's SDK";
+  } else if (d->struct_size != sizeof(fathom_plugin_desc)) {
+    problem = "its descriptor is " + std::to_string(d->struct_size) + " bytes, this fathom expects " +
+              std::to_string(sizeof(fathom_plugin_desc)) + " (a stale or mismatched SDK header): rebuild it";
+  } else if (!d->name || !*d->name || !d->version || !d->create || !d->configure || !d->step || !d->destroy ||
+             (d->num_params > 0 && !d->params) || d->num_params < 0) {
+    problem = "its descriptor is incomplete (name, version, create, configure, step and destroy are required)";
+  } else if (d->kind < FATHOM_KIND_SENSOR || d->kind > FATHOM_KIND_ENVIRONMENT) {
+    problem = "it declares an unknown kind " + std::to_string(d->kind);
+  }
+  if (!problem.empty()) {
+    dlclose(lib->handle);
+    throw InputError(path + ": plugin refused: " + problem);
+  }
+  lib->desc = d;
+  const PluginLibrary& ref = *lib;
+  cache_.emplace(path, std::move(lib));
+  return ref;
+}
+
+std::vector<std::string> PluginLoader::Discover() const {
+  std::vector<std::string> out;
+  std::set<std::string> names;
+  for (const std::string& dir : search_path_) {
+    std::error_code ec;
+    std::vector<fs::path> files;
+    for (const auto& e : fs::directory_iterator(dir, ec))
+      if (e.is_regular_file() && e.path().extension() == ".so") files.push_back(e.path());
+    std::sort(files.begin(), files.end());
+    for (const fs::path& p : files)
+      if (names.insert(p.filename().string()).second) out.push_back(p.string());
+  }
+  return out;
+}
+
+}  // namespace fathom

@@ -1,0 +1,144 @@
+#include "sim/rigid_body.h"
+
+#include <BulletCollision/CollisionShapes/btConvexHullShape.h>
+
+#include "sim/frames.h"
+
+namespace fathom {
+namespace {
+
+btVector3 Bt(const Eigen::Vector3d& v) { return btVector3(v.x(), v.y(), v.z()); }
+Eigen::Vector3d Eg(const btVector3& v) { return Eigen::Vector3d(v.x(), v.y(), v.z()); }
+btMatrix3x3 Bt(const Eigen::Matrix3d& m) {
+  return btMatrix3x3(m(0, 0), m(0, 1), m(0, 2), m(1, 0), m(1, 1), m(1, 2), m(2, 0), m(2, 1), m(2, 2));
+}
+Eigen::Matrix3d Eg(const btMatrix3x3& m) {
+  Eigen::Matrix3d r;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) r(i, j) = m[i][j];
+  return r;
+}
+btTransform Bt(const Eigen::Isometry3d& T) { return btTransform(Bt(Eigen::Matrix3d(T.linear())), Bt(Eigen::Vector3d(T.translation()))); }
+Eigen::Isometry3d Eg(const btTransform& T) {
+  Eigen::Isometry3d r = Eigen::Isometry3d::Identity();
+  r.linear() = Eg(T.getBasis());
+  r.translation() = Eg(T.getOrigin());
+  return r;
+}
+
+std::unique_ptr<btCollisionShape> MakeShape(const Shape& s) {
+  switch (s.type) {
+    case Shape::Type::kBox: return std::make_unique<btBoxShape>(Bt(Eigen::Vector3d(0.5 * s.box_size)));
+    case Shape::Type::kCylinder:
+      return std::make_unique<btCylinderShapeZ>(btVector3(s.radius, s.radius, 0.5 * s.length));
+    case Shape::Type::kSphere: return std::make_unique<btSphereShape>(s.radius);
+    case Shape::Type::kMesh: {
+      auto hull = std::make_unique<btConvexHullShape>();
+      for (const Eigen::Vector3d& v : s.vertices) hull->addPoint(Bt(v), false);
+      hull->recalcLocalAabb();
+      hull->optimizeConvexHull();
+      return hull;
+    }
+  }
+  return nullptr;
+}
+
+}  // namespace
+
+RigidBody::RigidBody(const VehicleModel& model, btDiscreteDynamicsWorld* world, const Eigen::Vector3d& p_ned,
+                     const Eigen::Vector3d& rpy, const Eigen::Vector3d& v_frd, const Eigen::Vector3d& w_frd)
+    : world_(world), mass_(model.mass) {
+  // Principal axes of the inertia about the CoM (right-handed).
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(model.inertia_com);
+  Eigen::Matrix3d R_base_p = es.eigenvectors();
+  if (R_base_p.determinant() < 0) R_base_p.col(2) *= -1.0;
+  Eigen::Isometry3d T_base_com = Eigen::Isometry3d::Identity();
+  T_base_com.linear() = R_base_p;
+  T_base_com.translation() = model.com;
+  T_com_base_ = T_base_com.inverse();
+
+  const Eigen::Matrix3d& F = frames::FrdFromFlu();
+  r_g_frd_ = F * model.com;
+  inertia_cog_frd_ = F * model.inertia_com * F;
+
+  compound_ = std::make_unique<btCompoundShape>();
+  for (const Shape& s : model.collisions) {
+    children_.push_back(MakeShape(s));
+    compound_->addChildShape(Bt(T_com_base_ * s.pose), children_.back().get());
+  }
+  bool no_contact = false;
+  if (model.collisions.empty()) {
+    children_.push_back(std::make_unique<btSphereShape>(0.01));
+    compound_->addChildShape(btTransform::getIdentity(), children_.back().get());
+    no_contact = true;
+  }
+
+  btRigidBody::btRigidBodyConstructionInfo info(mass_, nullptr, compound_.get(), Bt(Eigen::Vector3d(es.eigenvalues())));
+  info.m_linearDamping = 0.0;
+  info.m_angularDamping = 0.0;
+  info.m_friction = 0.5;
+  body_ = std::make_unique<btRigidBody>(info);
+
+  const Eigen::Matrix3d R_enu_flu = frames::EnuFluFromNedFrd(frames::RotationFromRpy(rpy.x(), rpy.y(), rpy.z()));
+  Eigen::Isometry3d T_w_base = Eigen::Isometry3d::Identity();
+  T_w_base.linear() = R_enu_flu;
+  T_w_base.translation() = frames::NedToEnu(p_ned);
+  const Eigen::Isometry3d T_w_com = T_w_base * T_base_com;
+  body_->setWorldTransform(Bt(T_w_com));
+
+  // Velocities: body FRD at the origin -> world ENU at the CoM.
+  const Eigen::Matrix3d R_ned_frd = frames::NedFrdFromEnuFlu(R_enu_flu);
+  const Eigen::Vector3d w_enu = frames::NedToEnu(R_ned_frd * w_frd);
+  const Eigen::Vector3d v_enu = frames::NedToEnu(R_ned_frd * (v_frd + w_frd.cross(r_g_frd_)));
+  body_->setLinearVelocity(Bt(v_enu));
+  body_->setAngularVelocity(Bt(w_enu));
+
+  body_->setActivationState(DISABLE_DEACTIVATION);
+  if (no_contact) body_->setCollisionFlags(body_->getCollisionFlags() | btCollisionObject::CF_NO_CONTACT_RESPONSE);
+  world_->addRigidBody(body_.get());
+  // After addRigidBody, which would copy the world's gravity: no world gravity
+  // and no Bullet gyroscopic term (flags replaced, gyroscopic bits cleared).
+  body_->setFlags(BT_DISABLE_WORLD_GRAVITY);
+  body_->setGravity(btVector3(0, 0, 0));
+}
+
+RigidBody::~RigidBody() { world_->removeRigidBody(body_.get()); }
+
+Eigen::Matrix3d RigidBody::AttitudeNed() const {
+  const Eigen::Isometry3d T_w_base = Eg(body_->getWorldTransform()) * T_com_base_;
+  return frames::NedFrdFromEnuFlu(T_w_base.linear());
+}
+
+void RigidBody::ReadState(double s[12]) const {
+  const Eigen::Isometry3d T_w_com = Eg(body_->getWorldTransform());
+  const Eigen::Isometry3d T_w_base = T_w_com * T_com_base_;
+  const Eigen::Matrix3d R_ned_frd = frames::NedFrdFromEnuFlu(T_w_base.linear());
+  const Eigen::Vector3d p_ned = frames::EnuToNed(T_w_base.translation());
+  const Eigen::Vector3d rpy = frames::RpyFromRotation(R_ned_frd);
+  const Eigen::Vector3d w_enu = Eg(body_->getAngularVelocity());
+  const Eigen::Vector3d v_com_enu = Eg(body_->getLinearVelocity());
+  const Eigen::Vector3d w_frd = R_ned_frd.transpose() * frames::EnuToNed(w_enu);
+  const Eigen::Vector3d v_frd = R_ned_frd.transpose() * frames::EnuToNed(v_com_enu) - w_frd.cross(r_g_frd_);
+  for (int i = 0; i < 3; ++i) {
+    s[i] = p_ned[i];
+    s[3 + i] = rpy[i];
+    s[6 + i] = v_frd[i];
+    s[9 + i] = w_frd[i];
+  }
+}
+
+void RigidBody::ApplyAcceleration(const Vector6d& nu_dot, const Vector6d& nu) {
+  const Eigen::Vector3d v = nu.head<3>(), w = nu.tail<3>();
+  const Eigen::Vector3d vd = nu_dot.head<3>(), wd = nu_dot.tail<3>();
+  // Inertial acceleration of the CoM, in body axes.
+  const Eigen::Vector3d a_g = vd + w.cross(v) + wd.cross(r_g_frd_) + w.cross(w.cross(r_g_frd_));
+  const Eigen::Matrix3d R_ned_frd = AttitudeNed();
+  const Eigen::Vector3d a_enu = frames::NedToEnu(R_ned_frd * a_g);
+  const Eigen::Vector3d alpha_enu = frames::NedToEnu(R_ned_frd * wd);
+  // The same world inertia Bullet will use to turn torque into angular velocity.
+  const Eigen::Matrix3d I_w = Eg(body_->getInvInertiaTensorWorld()).inverse();
+  body_->applyCentralForce(Bt(Eigen::Vector3d(mass_ * a_enu)));
+  body_->applyTorque(Bt(Eigen::Vector3d(I_w * alpha_enu)));
+}
+
+}  // namespace fathom

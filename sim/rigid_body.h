@@ -1,0 +1,67 @@
+// The Bullet adapter for one vehicle: a btRigidBody in the principal frame at
+// the centre of mass (Bullet's requirement), and the conversions between it
+// and the marine state at the body origin (NED/FRD) that plugins see.
+//
+// The vehicle's acceleration is not left to Bullet: the host solves the full
+// 6x6 system (M_RB + M_A) nu_dot = tau - C_RB(nu) nu for nu_dot (body FRD, at
+// the origin) and ApplyAcceleration turns it into the centre-of-mass force
+// F = m a_G and torque T = I_W alpha that make Bullet's semi-implicit Euler step
+// realise exactly that nu_dot. Bullet's gyroscopic term is switched off because
+// C_RB already holds omega x I omega; counting it twice or not at all is a
+// few-percent error. Bullet's world gravity is off for vehicles too: weight and
+// buoyancy are the restoring plugin's job.
+//
+// Contacts: Bullet's constraint solver sees only the rigid-body mass and
+// inertia, so a contact impulse accelerates the vehicle as if M_A were absent
+// for that step; the added-mass forces resume on the next step.
+#ifndef FATHOM_SIM_RIGID_BODY_H_
+#define FATHOM_SIM_RIGID_BODY_H_
+
+#include <btBulletDynamicsCommon.h>
+
+#include <Eigen/Dense>
+#include <memory>
+#include <vector>
+
+#include "sim/vehicle_model.h"
+
+namespace fathom {
+
+using Vector6d = Eigen::Matrix<double, 6, 1>;
+
+class RigidBody {
+ public:
+  // Initial pose: position NED (m), ZYX Euler angles (rad); velocity body FRD.
+  RigidBody(const VehicleModel& model, btDiscreteDynamicsWorld* world, const Eigen::Vector3d& p_ned,
+            const Eigen::Vector3d& rpy, const Eigen::Vector3d& v_frd, const Eigen::Vector3d& w_frd);
+  ~RigidBody();
+  RigidBody(const RigidBody&) = delete;
+  RigidBody& operator=(const RigidBody&) = delete;
+
+  // x y z roll pitch yaw u v w p q r of the body origin (NED / FRD).
+  void ReadState(double state[12]) const;
+  // R_NED_FRD of the current pose.
+  Eigen::Matrix3d AttitudeNed() const;
+  // Make the coming Bullet step realise nu_dot (body FRD at the origin), given
+  // the current nu.
+  void ApplyAcceleration(const Vector6d& nu_dot, const Vector6d& nu);
+
+  double mass() const { return mass_; }
+  const Eigen::Vector3d& cog_frd() const { return r_g_frd_; }
+  const Eigen::Matrix3d& inertia_cog_frd() const { return inertia_cog_frd_; }
+  btRigidBody* body() { return body_.get(); }
+
+ private:
+  btDiscreteDynamicsWorld* world_;
+  std::vector<std::unique_ptr<btCollisionShape>> children_;
+  std::unique_ptr<btCompoundShape> compound_;
+  std::unique_ptr<btRigidBody> body_;
+  Eigen::Isometry3d T_com_base_;  // base_link pose in the principal CoM frame
+  double mass_;
+  Eigen::Vector3d r_g_frd_;
+  Eigen::Matrix3d inertia_cog_frd_;
+};
+
+}  // namespace fathom
+
+#endif  // FATHOM_SIM_RIGID_BODY_H_

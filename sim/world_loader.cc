@@ -1,0 +1,385 @@
+#include "sim/world_loader.h"
+
+#include <tinyxml2.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include "sim/error.h"
+#include "sim/suggest.h"
+
+namespace fathom {
+namespace {
+
+namespace fs = std::filesystem;
+using tinyxml2::XMLAttribute;
+using tinyxml2::XMLDocument;
+using tinyxml2::XMLElement;
+
+// Validation helpers bound to one file.
+class Checker {
+ public:
+  explicit Checker(std::string file) : file_(std::move(file)) {}
+
+  [[noreturn]] void Fail(const XMLElement* e, const std::string& msg) const {
+    throw InputError(file_, e ? e->GetLineNum() : 0, msg);
+  }
+
+  void Attributes(const XMLElement* e, const std::vector<std::string>& allowed,
+                  const std::vector<std::string>& required = {}) const {
+    for (const XMLAttribute* a = e->FirstAttribute(); a; a = a->Next()) {
+      bool ok = false;
+      for (const std::string& n : allowed) ok |= (n == a->Name());
+      if (!ok)
+        Fail(e, "<" + std::string(e->Name()) + ">: unknown attribute '" + a->Name() + "'" +
+                    DidYouMean(a->Name(), allowed));
+    }
+    for (const std::string& r : required)
+      if (!e->Attribute(r.c_str()))
+        Fail(e, "<" + std::string(e->Name()) + ">: missing required attribute '" + r + "'");
+  }
+
+  // Children must be among `allowed`; `single` ones may appear at most once.
+  void Children(const XMLElement* e, const std::vector<std::string>& allowed,
+                const std::vector<std::string>& single = {}) const {
+    std::map<std::string, int> count;
+    for (const XMLElement* c = e->FirstChildElement(); c; c = c->NextSiblingElement()) {
+      bool ok = false;
+      for (const std::string& n : allowed) ok |= (n == c->Name());
+      if (!ok)
+        Fail(c, "unknown element <" + std::string(c->Name()) + "> in <" + e->Name() + ">" +
+                    DidYouMean(c->Name(), allowed));
+      if (++count[c->Name()] > 1)
+        for (const std::string& s : single)
+          if (s == c->Name()) Fail(c, "<" + s + "> may appear only once in <" + e->Name() + ">");
+    }
+    if (const char* text = e->GetText()) {
+      std::string t(text);
+      if (t.find_first_not_of(" \t\r\n") != std::string::npos)
+        Fail(e, "<" + std::string(e->Name()) + "> takes no text, got '" + t + "'");
+    }
+  }
+
+  double Number(const XMLElement* e, const char* attr, double def, double lo, double hi,
+                bool lo_open = false) const {
+    const char* v = e->Attribute(attr);
+    if (!v) return def;
+    char* end = nullptr;
+    const double x = std::strtod(v, &end);
+    while (end && (*end == ' ' || *end == '\t')) ++end;
+    if (end == v || *end != '\0' || !std::isfinite(x))
+      Fail(e, "<" + std::string(e->Name()) + " " + attr + ">: expected a number, got '" + v + "'");
+    if (x < lo || x > hi || (lo_open && x == lo)) {
+      std::ostringstream r;
+      r << (lo_open ? "> " : ">= ") << lo << " and <= " << hi;
+      Fail(e, "<" + std::string(e->Name()) + " " + attr + ">: expected a value " + r.str() + ", got " + v);
+    }
+    return x;
+  }
+
+  std::array<double, 3> Vector3(const XMLElement* e, const char* attr) const {
+    std::array<double, 3> out{};
+    const char* v = e->Attribute(attr);
+    if (!v) return out;
+    std::istringstream in(v);
+    std::string tok;
+    int n = 0;
+    while (in >> tok) {
+      char* end = nullptr;
+      const double x = std::strtod(tok.c_str(), &end);
+      if (*end != '\0' || !std::isfinite(x) || n >= 3) {
+        n = -1;
+        break;
+      }
+      out[n++] = x;
+    }
+    if (n != 3)
+      Fail(e, "<" + std::string(e->Name()) + " " + attr + ">: expected 3 numbers separated by spaces, got '" + v +
+                  "'");
+    return out;
+  }
+
+  uint64_t Unsigned(const XMLElement* e, const char* attr, uint64_t def) const {
+    const char* v = e->Attribute(attr);
+    if (!v) return def;
+    std::string s(v);
+    if (s.empty() || s.find_first_not_of("0123456789") != std::string::npos || s.size() > 19)
+      Fail(e, "<" + std::string(e->Name()) + " " + attr + ">: expected a non-negative integer, got '" + s + "'");
+    return std::strtoull(v, nullptr, 10);
+  }
+
+  std::string Name(const XMLElement* e, const char* attr) const {
+    const char* v = e->Attribute(attr);
+    std::string s = v ? v : "";
+    if (s.empty() || s.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-") !=
+                         std::string::npos)
+      Fail(e, "<" + std::string(e->Name()) + " " + attr + ">: expected a name of letters, digits, '_' or '-', got '" +
+                  s + "'");
+    return s;
+  }
+
+  // A rate in Hz that divides the physics rate exactly.
+  void CheckRate(const XMLElement* e, const char* attr, double rate, double step) const {
+    if (rate <= 0.0) return;
+    const double ratio = 1.0 / (rate * step);
+    if (ratio < 1.0 - 1e-9 || std::fabs(ratio - std::round(ratio)) > 1e-6 * ratio) {
+      std::ostringstream m;
+      m << "<" << e->Name() << " " << attr << ">: " << rate << " Hz must divide the physics rate " << 1.0 / step
+        << " Hz (physics step " << step << " s) into a whole number of steps";
+      Fail(e, m.str());
+    }
+  }
+
+  const std::string& file() const { return file_; }
+
+ private:
+  std::string file_;
+};
+
+const std::vector<std::string> kPluginReserved = {"file", "name", "rate", "dofs"};
+
+void Flatten(const XMLElement* e, const std::string& prefix, int index, std::vector<ParamEntry>* out) {
+  for (const XMLAttribute* a = e->FirstAttribute(); a; a = a->Next())
+    out->push_back({prefix + a->Name(), a->Value(), e->GetLineNum(), index});
+  if (const char* text = e->GetText()) {
+    std::string t(text);
+    if (t.find_first_not_of(" \t\r\n") != std::string::npos && !prefix.empty())
+      out->push_back({prefix.substr(0, prefix.size() - 1), t, e->GetLineNum(), index});
+  }
+  std::map<std::string, int> seen;
+  for (const XMLElement* c = e->FirstChildElement(); c; c = c->NextSiblingElement()) {
+    const int i = seen[c->Name()]++;
+    Flatten(c, prefix + c->Name() + ".", prefix.empty() ? i : index, out);
+  }
+}
+
+PluginSpec ReadPlugin(const Checker& ck, const XMLElement* e, double step) {
+  PluginSpec p;
+  p.line = e->GetLineNum();
+  const char* file = e->Attribute("file");
+  if (!file || !*file) ck.Fail(e, "<plugin>: missing required attribute 'file'");
+  p.file = file;
+  p.name = e->Attribute("name") ? ck.Name(e, "name") : p.file;
+  if (!e->Attribute("name")) {
+    // Default instance name: the file's stem.
+    p.name = fs::path(p.file).stem().string();
+    if (p.name.rfind("fathom_", 0) == 0) p.name = p.name.substr(7);
+  }
+  p.rate = ck.Number(e, "rate", 0.0, 0.0, 1e6, true);
+  ck.CheckRate(e, "rate", p.rate, step);
+  if (const char* d = e->Attribute("dofs")) {
+    p.dofs_given = true;
+    std::istringstream in(d);
+    std::string tok;
+    while (in >> tok) p.dofs.push_back(tok);
+    if (p.dofs.empty()) ck.Fail(e, "<plugin dofs>: expected DOF names such as 'u v yaw' or 'all', got ''");
+  }
+  std::vector<ParamEntry> all;
+  Flatten(e, "", 0, &all);
+  for (ParamEntry& pe : all) {
+    bool reserved = false;
+    for (const std::string& r : kPluginReserved) reserved |= (pe.key == r);
+    if (!reserved) p.params.push_back(std::move(pe));
+  }
+  return p;
+}
+
+// --- --set overrides on the DOM, before validation.
+
+std::vector<std::pair<std::string, std::string>> SplitPath(const std::string& path) {
+  std::vector<std::pair<std::string, std::string>> segs;
+  size_t i = 0;
+  while (i <= path.size()) {
+    std::string name, sel;
+    while (i < path.size() && path[i] != '.' && path[i] != '[') name += path[i++];
+    if (i < path.size() && path[i] == '[') {
+      const size_t close = path.find(']', i);
+      if (close == std::string::npos) throw InputError("--set " + path + ": missing ']'");
+      sel = path.substr(i + 1, close - i - 1);
+      i = close + 1;
+    }
+    if (name.empty()) throw InputError("--set " + path + ": empty path segment");
+    segs.emplace_back(name, sel);
+    if (i < path.size() && path[i] != '.') throw InputError("--set " + path + ": expected '.' after ']'");
+    ++i;
+  }
+  return segs;
+}
+
+void ApplyOverride(XMLDocument* doc, const SetOverride& o) {
+  XMLElement* cur = doc->RootElement();
+  auto segs = SplitPath(o.path);
+  if (!segs.empty() && segs.front().first == "world" && segs.front().second.empty() && segs.size() > 1)
+    segs.erase(segs.begin());  // "world.seed" and "seed" both work
+  const std::string where = "--set " + o.path + ": ";
+  for (size_t k = 0; k + 1 < segs.size(); ++k) {
+    const auto& [name, sel] = segs[k];
+    std::vector<XMLElement*> matches;
+    std::vector<std::string> names_here, labels;
+    for (XMLElement* c = cur->FirstChildElement(); c; c = c->NextSiblingElement()) {
+      names_here.push_back(c->Name());
+      if (name != c->Name()) continue;
+      matches.push_back(c);
+      const char* label = c->Attribute("name") ? c->Attribute("name") : c->Attribute("file");
+      if (label) labels.push_back(label);
+    }
+    if (matches.empty())
+      throw InputError(where + "no <" + name + "> in <" + cur->Name() + ">" + DidYouMean(name, names_here));
+    XMLElement* next = nullptr;
+    if (sel.empty()) {
+      if (matches.size() > 1)
+        throw InputError(where + std::to_string(matches.size()) + " <" + name + "> elements in <" + cur->Name() +
+                         ">: select one, e.g. " + name + "[0] or " + name + "[" +
+                         (labels.empty() ? "1" : labels.front()) + "]");
+      next = matches.front();
+    } else if (sel.find_first_not_of("0123456789") == std::string::npos) {
+      const size_t idx = std::stoul(sel);
+      if (idx >= matches.size())
+        throw InputError(where + "index " + sel + " out of range: " + std::to_string(matches.size()) + " <" + name +
+                         "> element(s)");
+      next = matches[idx];
+    } else {
+      for (XMLElement* m : matches)
+        if (m->Attribute("name") && sel == m->Attribute("name")) {
+          next = m;
+          break;
+        }
+      for (XMLElement* m : matches) {
+        if (next && next->Attribute("name")) break;
+        if (!m->Attribute("name") && m->Attribute("file") && sel == m->Attribute("file")) {
+          if (next) throw InputError(where + "several <" + name + "> with file '" + sel + "': select by index");
+          next = m;
+        }
+      }
+      if (!next) throw InputError(where + "no <" + name + "> named '" + sel + "'" + DidYouMean(sel, labels));
+    }
+    cur = next;
+  }
+  const std::string& last = segs.back().first;
+  if (!segs.back().second.empty()) throw InputError(where + "the last segment must name an attribute");
+  // A child element with text (e.g. <Q>..</Q>) takes the value as text; else an attribute.
+  XMLElement* text_child = cur->FirstChildElement(last.c_str());
+  if (text_child && !cur->Attribute(last.c_str()) && !text_child->FirstChildElement() &&
+      !text_child->FirstAttribute()) {
+    text_child->SetText(o.value.c_str());
+  } else {
+    cur->SetAttribute(last.c_str(), o.value.c_str());
+  }
+}
+
+WorldSpec Parse(XMLDocument& doc, const std::string& path, const std::vector<SetOverride>& overrides) {
+  const std::string shown = path;
+  Checker ck(shown);
+  XMLElement* root = doc.RootElement();
+  if (!root) throw InputError(shown, 0, "empty file: expected a <world> element");
+  if (std::string(root->Name()) != "world")
+    ck.Fail(root, "expected the root element <world>, got <" + std::string(root->Name()) + ">" +
+                      DidYouMean(root->Name(), {"world"}));
+  for (const SetOverride& o : overrides) ApplyOverride(&doc, o);
+
+  WorldSpec w;
+  w.path = fs::absolute(path).lexically_normal().string();
+  w.dir = fs::path(w.path).parent_path().string();
+  ck.Attributes(root, {"name", "seed"}, {"name"});
+  w.name = ck.Name(root, "name");
+  w.seed = ck.Unsigned(root, "seed", 0);
+  ck.Children(root, {"physics", "water", "log", "vehicle", "plugin"}, {"physics", "water", "log"});
+
+  if (const XMLElement* e = root->FirstChildElement("physics")) {
+    ck.Attributes(e, {"step", "duration", "gravity"});
+    ck.Children(e, {});
+    w.step = ck.Number(e, "step", w.step, 0.0, 0.1, true);
+    w.duration = ck.Number(e, "duration", w.duration, 0.0, 1e7, true);
+    w.gravity = ck.Number(e, "gravity", w.gravity, 0.0, 100.0);
+  }
+  if (const XMLElement* e = root->FirstChildElement("water")) {
+    ck.Attributes(e, {"density"});
+    ck.Children(e, {});
+    w.water_density = ck.Number(e, "density", w.water_density, 0.0, 1e5, true);
+  }
+  if (const XMLElement* e = root->FirstChildElement("log")) {
+    ck.Attributes(e, {"rate"});
+    ck.Children(e, {});
+    w.log_rate = ck.Number(e, "rate", w.log_rate, 0.0, 1e6, true);
+    ck.CheckRate(e, "rate", w.log_rate, w.step);
+  }
+
+  std::set<std::string> vehicle_names;
+  for (const XMLElement* v = root->FirstChildElement("vehicle"); v; v = v->NextSiblingElement("vehicle")) {
+    VehicleSpec vs;
+    vs.line = v->GetLineNum();
+    ck.Attributes(v, {"name", "model"}, {"name", "model"});
+    vs.name = ck.Name(v, "name");
+    if (!vehicle_names.insert(vs.name).second) ck.Fail(v, "a vehicle named '" + vs.name + "' exists already");
+    fs::path model = v->Attribute("model");
+    if (model.is_relative()) model = fs::path(w.dir) / model;
+    vs.model = model.lexically_normal().string();
+    if (!fs::is_regular_file(vs.model))
+      ck.Fail(v, "<vehicle model>: model file not found: " + vs.model + " (paths are relative to the world file)");
+    ck.Children(v, {"pose", "velocity", "plugin"}, {"pose", "velocity"});
+    if (const XMLElement* p = v->FirstChildElement("pose")) {
+      ck.Attributes(p, {"xyz", "rpy"});
+      ck.Children(p, {});
+      vs.xyz = ck.Vector3(p, "xyz");
+      vs.rpy = ck.Vector3(p, "rpy");
+    }
+    if (const XMLElement* p = v->FirstChildElement("velocity")) {
+      ck.Attributes(p, {"uvw", "pqr"});
+      ck.Children(p, {});
+      vs.uvw = ck.Vector3(p, "uvw");
+      vs.pqr = ck.Vector3(p, "pqr");
+    }
+    std::set<std::string> plugin_names;
+    for (const XMLElement* p = v->FirstChildElement("plugin"); p; p = p->NextSiblingElement("plugin")) {
+      PluginSpec ps = ReadPlugin(ck, p, w.step);
+      if (!plugin_names.insert(ps.name).second)
+        ck.Fail(p, "vehicle '" + vs.name + "' has two plugins named '" + ps.name + "': give one a name=\"...\"");
+      vs.plugins.push_back(std::move(ps));
+    }
+    w.vehicles.push_back(std::move(vs));
+  }
+  std::set<std::string> plugin_names;
+  for (const XMLElement* p = root->FirstChildElement("plugin"); p; p = p->NextSiblingElement("plugin")) {
+    PluginSpec ps = ReadPlugin(ck, p, w.step);
+    if (!plugin_names.insert(ps.name).second)
+      ck.Fail(p, "the world has two plugins named '" + ps.name + "': give one a name=\"...\"");
+    w.plugins.push_back(std::move(ps));
+  }
+  return w;
+}
+
+}  // namespace
+
+SetOverride ParseSetOverride(const std::string& arg) {
+  const size_t eq = arg.find('=');
+  if (eq == std::string::npos || eq == 0)
+    throw InputError("--set " + arg + ": expected path=value, e.g. physics.duration=60");
+  return {arg.substr(0, eq), arg.substr(eq + 1)};
+}
+
+WorldSpec LoadWorldString(const std::string& xml, const std::string& path, const std::vector<SetOverride>& overrides) {
+  XMLDocument doc;
+  if (doc.Parse(xml.c_str(), xml.size()) != tinyxml2::XML_SUCCESS) {
+    std::string err = doc.ErrorStr() ? doc.ErrorStr() : "parse error";
+    // tinyxml2 prefixes "Error=XML_ERROR_... ErrorID=n (0x..) Line number=n: "; keep what follows.
+    const size_t colon = err.find(": ");
+    if (colon != std::string::npos) err = err.substr(colon + 2);
+    throw InputError(path, doc.ErrorLineNum(), "malformed XML: " + err);
+  }
+  return Parse(doc, path, overrides);
+}
+
+WorldSpec LoadWorldFile(const std::string& path, const std::vector<SetOverride>& overrides) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, 0, "cannot read the world file");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return LoadWorldString(ss.str(), path, overrides);
+}
+
+}  // namespace fathom

@@ -1,0 +1,55 @@
+// A world file, parsed and validated (docs/world-format.md). Marine convention.
+#ifndef FATHOM_SIM_WORLD_SPEC_H_
+#define FATHOM_SIM_WORLD_SPEC_H_
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace fathom {
+
+struct ParamEntry {
+  std::string key, value;
+  int line = 0;
+  int index = 0;
+};
+
+struct PluginSpec {
+  std::string file;      // as written: a plugin name or a path to a .so
+  std::string name;      // instance name (default: file), unique per vehicle / world
+  double rate = 0.0;     // Hz; 0 = every physics step
+  bool dofs_given = false;
+  std::vector<std::string> dofs;  // as written, e.g. {"u", "v", "yaw"}
+  std::vector<ParamEntry> params;
+  int line = 0;
+};
+
+struct VehicleSpec {
+  std::string name;
+  std::string model;  // absolute path of the URDF
+  std::array<double, 3> xyz{};  // NED, m
+  std::array<double, 3> rpy{};  // rad
+  std::array<double, 3> uvw{};  // FRD, m/s
+  std::array<double, 3> pqr{};  // FRD, rad/s
+  std::vector<PluginSpec> plugins;
+  int line = 0;
+};
+
+struct WorldSpec {
+  std::string name;
+  std::string path;   // absolute path of the world file
+  std::string dir;    // its folder
+  uint64_t seed = 0;
+  double step = 0.001;     // s
+  double duration = 10.0;  // s
+  double gravity = 9.81;   // m/s^2, NED +z
+  double water_density = 1000.0;  // kg/m^3
+  double log_rate = 20.0;  // Hz
+  std::vector<VehicleSpec> vehicles;
+  std::vector<PluginSpec> plugins;  // world-level
+};
+
+}  // namespace fathom
+
+#endif  // FATHOM_SIM_WORLD_SPEC_H_

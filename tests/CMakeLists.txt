@@ -1,0 +1,50 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+function(fathom_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE fathom_sim GTest::gtest GTest::gtest_main Threads::Threads)
+  target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR}/tests ${CMAKE_SOURCE_DIR})
+  target_compile_definitions(${name} PRIVATE
+    FATHOM_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+    FATHOM_BINARY_DIR="${CMAKE_BINARY_DIR}"
+    FATHOM_PLUGIN_DIR="${FATHOM_PLUGIN_OUTPUT_DIR}"
+    FATHOM_TEST_PLUGIN_DIR="${CMAKE_BINARY_DIR}/test_plugins")
+  add_dependencies(${name} ${FATHOM_PLUGINS})
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+# Deliberately broken plugins for the host tests, kept out of the search path.
+function(fathom_test_plugin name)
+  fathom_add_plugin(${name} ${ARGN})
+  set_target_properties(${name} PROPERTIES LIBRARY_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/test_plugins")
+endfunction()
+fathom_test_plugin(test_abi_mismatch sim/plugins/abi_mismatch.cc)
+fathom_test_plugin(test_size_mismatch sim/plugins/size_mismatch.cc)
+add_library(test_no_entry MODULE sim/plugins/no_entry.cc)
+set_target_properties(test_no_entry PROPERTIES PREFIX "" OUTPUT_NAME "fathom_test_no_entry"
+  LIBRARY_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/test_plugins")
+fathom_test_plugin(test_probe sim/plugins/probe.cc)
+fathom_test_plugin(test_constant_ctrl sim/plugins/constant_ctrl.cc)
+
+fathom_test(test_fossen_math math/test_fossen_math.cc)
+fathom_test(test_frames sim/test_frames.cc)
+fathom_test(test_world_loader sim/test_world_loader.cc)
+fathom_test(test_vehicle_model sim/test_vehicle_model.cc)
+fathom_test(test_plugin_host sim/test_plugin_host.cc)
+fathom_test(test_csv_log sim/test_csv_log.cc)
+fathom_test(test_scripted_wrench plugins/test_scripted_wrench.cc)
+fathom_test(test_run_world integration/test_run_world.cc)
+add_dependencies(test_plugin_host test_abi_mismatch test_size_mismatch test_no_entry test_probe test_constant_ctrl)
+add_dependencies(test_run_world test_probe test_constant_ctrl fathom)
+target_compile_definitions(test_run_world PRIVATE FATHOM_EXE="$<TARGET_FILE:fathom>")
+
+# The CLI end to end: exit codes, output files, determinism.
+add_test(NAME cli_end_to_end
+  COMMAND ${CMAKE_COMMAND} -E env FATHOM=$<TARGET_FILE:fathom> SRC=${CMAKE_SOURCE_DIR}
+          bash ${CMAKE_SOURCE_DIR}/tests/integration/cli_test.sh)
+# The SDK as a user sees it: install, build examples/depth_pd out of tree, load it.
+add_test(NAME example_plugin_out_of_tree
+  COMMAND ${CMAKE_COMMAND} -E env FATHOM_BUILD=${CMAKE_BINARY_DIR} SRC=${CMAKE_SOURCE_DIR}
+          CMAKE=${CMAKE_COMMAND} bash ${CMAKE_SOURCE_DIR}/tests/integration/example_plugin_test.sh)
+set_tests_properties(example_plugin_out_of_tree PROPERTIES TIMEOUT 600)
