@@ -65,9 +65,14 @@ target_compile_definitions(fathom_sim PRIVATE
 target_compile_options(fathom_sim PRIVATE -Wall -Wextra)
 
 # --- Built-in plugins: built and loaded exactly like third-party ones.
-fathom_add_plugin(scripted_wrench plugins/scripted_wrench/scripted_wrench.cc)
-
-set(FATHOM_PLUGINS scripted_wrench)
+# Each plugins/<name>/<name>.cc is one plugin library.
+set(FATHOM_PLUGINS "")
+foreach(p IN ITEMS scripted_wrench hydrodynamics restoring current disturbance thrusters state_sensor)
+  if(EXISTS "${CMAKE_SOURCE_DIR}/plugins/${p}/${p}.cc")
+    fathom_add_plugin(${p} plugins/${p}/${p}.cc)
+    list(APPEND FATHOM_PLUGINS ${p})
+  endif()
+endforeach()
 
 # --- The CLI.
 add_executable(fathom

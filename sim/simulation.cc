@@ -469,6 +469,9 @@ Simulation::Simulation(const WorldSpec& spec, PluginLoader* loader)
       vp->plugins.push_back(std::move(inst));
     }
   }
+  for (auto& v : vehicles_) vehicle_names_.push_back(v->spec.name.c_str());
+  world_info_.num_vehicles = static_cast<int32_t>(vehicle_names_.size());
+  world_info_.vehicle_names = vehicle_names_.data();
   for (const PluginSpec& ps : spec_.plugins) {
     const PluginLibrary& lib = load(ps);
     auto inst = std::make_unique<PluginInstance>(this, nullptr, ps, lib);

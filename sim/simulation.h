@@ -70,6 +70,7 @@ class Simulation {
 
   WorldSpec spec_;
   fathom_world_info world_info_{};
+  std::vector<const char*> vehicle_names_;
   double time_ = 0.0;  // logged "t"
   PluginLoader* loader_;
   std::unique_ptr<PhysicsWorld> physics_;

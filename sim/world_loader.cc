@@ -288,7 +288,7 @@ WorldSpec Parse(XMLDocument& doc, const std::string& path, const std::vector<Set
   ck.Attributes(root, {"name", "seed"}, {"name"});
   w.name = ck.Name(root, "name");
   w.seed = ck.Unsigned(root, "seed", 0);
-  ck.Children(root, {"physics", "water", "log", "vehicle", "plugin"}, {"physics", "water", "log"});
+  ck.Children(root, {"physics", "water", "log", "vehicle", "plugin", "disturbance"}, {"physics", "water", "log"});
 
   if (const XMLElement* e = root->FirstChildElement("physics")) {
     ck.Attributes(e, {"step", "duration", "gravity"});
@@ -348,6 +348,21 @@ WorldSpec Parse(XMLDocument& doc, const std::string& path, const std::vector<Set
     PluginSpec ps = ReadPlugin(ck, p, w.step);
     if (!plugin_names.insert(ps.name).second)
       ck.Fail(p, "the world has two plugins named '" + ps.name + "': give one a name=\"...\"");
+    w.plugins.push_back(std::move(ps));
+  }
+  // <disturbance .../> is one world-level instance of the disturbance plugin
+  // whose parameters are the element's attributes and children.
+  int n_dist = 0;
+  for (const XMLElement* d = root->FirstChildElement("disturbance"); d; d = d->NextSiblingElement("disturbance")) {
+    PluginSpec ps;
+    ps.line = d->GetLineNum();
+    ps.file = "disturbance";
+    ps.name = "disturbance_" + std::to_string(n_dist++);
+    if (d->Attribute("file") || d->Attribute("rate") || d->Attribute("dofs"))
+      ck.Fail(d, "<disturbance>: 'file', 'rate' and 'dofs' belong to <plugin>, not here");
+    Flatten(d, "", 0, &ps.params);
+    for (ParamEntry& pe : ps.params)
+      if (pe.key == "name") ck.Fail(d, "<disturbance>: unknown attribute 'name'");
     w.plugins.push_back(std::move(ps));
   }
   return w;

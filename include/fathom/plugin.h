@@ -89,6 +89,8 @@ typedef struct fathom_world_info {
   double gravity;          /* m/s^2, along NED +z */
   double water_density;    /* kg/m^3 */
   uint64_t seed;           /* world seed */
+  int32_t num_vehicles;
+  const char* const* vehicle_names;  /* world plugins reach vehicle v's bus as "v/signal" */
 } fathom_world_info;
 
 /* A rigid sub-frame of the vehicle (a URDF link), pose in body FRD. For links
