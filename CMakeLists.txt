@@ -70,6 +70,8 @@ set(FATHOM_PLUGINS "")
 foreach(p IN ITEMS scripted_wrench hydrodynamics restoring current disturbance thrusters state_sensor)
   if(EXISTS "${CMAKE_SOURCE_DIR}/plugins/${p}/${p}.cc")
     fathom_add_plugin(${p} plugins/${p}/${p}.cc)
+    # Built-in plugins read the URDF's <gazebo> blocks with tinyxml2.
+    target_link_libraries(${p} PRIVATE PkgConfig::TINYXML2)
     list(APPEND FATHOM_PLUGINS ${p})
   endif()
 endforeach()

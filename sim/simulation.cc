@@ -132,6 +132,7 @@ class PluginInstance {
     host_.link = &LinkCb;
     host_.joint_child = &JointChildCb;
     host_.model_block = &ModelBlockCb;
+    host_.collision = &CollisionCb;
   }
   ~PluginInstance() {
     if (self_) desc_->destroy(self_);
@@ -351,8 +352,50 @@ class PluginInstance {
     return v->model.gazebo_blocks[index].c_str();
   }
 
+  static int32_t CollisionCb(void* ctx, int32_t index, fathom_shape_info* out) {
+    PluginInstance* self = Self(ctx);
+    Vehicle* v = self->vehicle_;
+    if (!v || !out || index < 0 || index >= static_cast<int32_t>(v->model.collisions.size())) return 0;
+    const Shape& s = v->model.collisions[index];
+    const Eigen::Matrix3d& F = frames::FrdFromFlu();
+    // The shape's own frame keeps its URDF axes; its pose is expressed in FRD.
+    const Eigen::Vector3d p = F * s.pose.translation();
+    const Eigen::Matrix3d R = F * s.pose.linear();
+    std::memset(out, 0, sizeof *out);
+    switch (s.type) {
+      case Shape::Type::kBox:
+        out->type = FATHOM_SHAPE_BOX;
+        for (int i = 0; i < 3; ++i) out->size[i] = s.box_size[i];
+        break;
+      case Shape::Type::kCylinder:
+        out->type = FATHOM_SHAPE_CYLINDER;
+        out->size[0] = s.radius;
+        out->size[1] = s.length;
+        break;
+      case Shape::Type::kSphere:
+        out->type = FATHOM_SHAPE_SPHERE;
+        out->size[0] = s.radius;
+        break;
+      case Shape::Type::kMesh: {
+        out->type = FATHOM_SHAPE_MESH;
+        auto& buf = self->mesh_buffers_[index];
+        buf.clear();
+        for (const Eigen::Vector3d& q : s.vertices) buf.insert(buf.end(), {q.x(), q.y(), q.z()});
+        out->num_vertices = static_cast<int32_t>(s.vertices.size());
+        out->vertices = buf.data();
+        break;
+      }
+    }
+    for (int i = 0; i < 3; ++i) {
+      out->xyz[i] = p[i];
+      for (int j = 0; j < 3; ++j) out->R[3 * i + j] = R(i, j);
+    }
+    return 1;
+  }
+
   Simulation* sim_;
   Vehicle* vehicle_;
+  std::map<int, std::vector<double>> mesh_buffers_;
   PluginSpec spec_;
   const PluginLibrary& lib_;
   const fathom_plugin_desc* desc_;

@@ -102,6 +102,23 @@ typedef struct fathom_link_info {
   double axis[3];
 } fathom_link_info;
 
+/* A collision shape of the vehicle (URDF <collision>), pose in body FRD. */
+typedef enum fathom_shape_type {
+  FATHOM_SHAPE_BOX = 1,       /* size = full extents x y z of its frame */
+  FATHOM_SHAPE_CYLINDER = 2,  /* size = radius, length (along its frame's z), 0 */
+  FATHOM_SHAPE_SPHERE = 3,    /* size = radius, 0, 0 */
+  FATHOM_SHAPE_MESH = 4       /* vertices (xyz triples, shape frame, scaled) */
+} fathom_shape_type;
+
+typedef struct fathom_shape_info {
+  int32_t type;
+  double size[3];
+  double xyz[3];  /* shape frame origin in body FRD, m */
+  double R[9];    /* rotation shape frame -> body FRD, row-major */
+  int32_t num_vertices;
+  const double* vertices;
+} fathom_shape_info;
+
 /* What the host offers a plugin instance. Valid from create to destroy. */
 typedef struct fathom_host {
   uint32_t struct_size;
@@ -133,6 +150,8 @@ typedef struct fathom_host {
   const char* (*joint_child)(void* ctx, const char* joint_name);
   /* The URDF's <gazebo> blocks, raw XML, index 0..n-1; NULL past the end. */
   const char* (*model_block)(void* ctx, int32_t index);
+  /* Collision shape `index` (0..n-1) of the vehicle; returns 0 past the end. */
+  int32_t (*collision)(void* ctx, int32_t index, fathom_shape_info* out);
 } fathom_host;
 
 typedef struct fathom_step_info {

@@ -209,6 +209,14 @@ struct LinkInfo {
   double axis[3];
 };
 
+struct ShapeInfo {
+  int type;             // FATHOM_SHAPE_*
+  double size[3];       // see fathom_shape_info
+  double xyz[3];        // body FRD, m
+  double R[9];          // shape -> body FRD, row-major
+  std::vector<double> vertices;  // meshes
+};
+
 // The host as a plugin sees it.
 class Host {
  public:
@@ -240,6 +248,20 @@ class Host {
       const char* b = h_->model_block(h_->ctx, i);
       if (!b) break;
       out.emplace_back(b);
+    }
+    return out;
+  }
+  std::vector<ShapeInfo> Collisions() const {
+    std::vector<ShapeInfo> out;
+    fathom_shape_info si;
+    for (int i = 0; h_->collision && h_->collision(h_->ctx, i, &si); ++i) {
+      ShapeInfo s;
+      s.type = si.type;
+      std::memcpy(s.size, si.size, sizeof s.size);
+      std::memcpy(s.xyz, si.xyz, sizeof s.xyz);
+      std::memcpy(s.R, si.R, sizeof s.R);
+      if (si.vertices) s.vertices.assign(si.vertices, si.vertices + 3 * si.num_vertices);
+      out.push_back(std::move(s));
     }
     return out;
   }

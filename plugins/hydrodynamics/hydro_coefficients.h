@@ -1,0 +1,104 @@
+// hydrodynamics — Fossen added mass, added-mass Coriolis and damping.
+//
+// Equation (thesis eq. 3.10, Fossen 2011 eq. 6.43), body FRD at the origin:
+//   (M_RB + M_A) nu_dot + C_RB(nu) nu + C_A(nu_r) nu_r + D(nu_r) nu_r + g(eta) = tau,
+//   nu_r = nu - nu_c   (nu_c: the "current" bus signal, body FRD)
+// This plugin contributes M_A (bus "added_mass", once, at configure) and the
+// force  tau_h = -C_A(nu_r) nu_r + D_lin nu_r + D_quad (nu_r (x) |nu_r|)  (bus
+// "wrench", every step). The host solves the full 6x6 system for nu_dot each
+// step, so added mass is stable for any ratio M_A / M_RB, anisotropic and with
+// off-diagonal terms (see sim/rigid_body.h for what happens during contacts).
+//
+// Coefficients: gz-sim's Hydrodynamics names and signs (SNAME, Fossen-negative),
+// read from the URDF block <plugin name="gz::sim::systems::Hydrodynamics">, so a
+// model written for gz-sim loads unchanged. Like gz-sim they are given in the
+// link frame (base_link, FLU); fathom converts them to FRD with
+// S = diag(1, -1, -1, 1, -1, -1): M_FRD = S M_FLU S (diagonal terms unchanged).
+//   added mass     <xDotU> ... <nDotR>   all 36: "xyzkmn"[i] + "Dot" + "UVWPQR"[j]   kg, kg m, kg m^2
+//   linear         <xU> ... <nR>         all 36: "xyzkmn"[i] + "UVWPQR"[j]           kg/s ...
+//   quadratic      <xUabsU> ...          all 216: force i, velocity j, |velocity k|   kg/m ...
+// M_A(i, j) = -<iDotJ>;  tau_lin,i = sum_j <iJ> nu_j;  tau_quad,i = sum_jk <iJabsK> nu_j |nu_k|.
+// Also read: <disable_added_mass>, <disable_coriolis> (true/false), as gz-sim.
+// Ignored with a warning: gz-sim's non-abs quadratic terms (<xUV>), which it
+// itself discourages; unknown elements are warned about with a suggestion.
+//
+// World-file parameters (override the model; same names):
+//   <plugin file="hydrodynamics" xU="-2.0" added_mass="true" coriolis="true"/>
+//   added_mass  bool  true   include M_A (and C_A)
+//   coriolis    bool  true   include C_A(nu_r) nu_r
+//   scale_damping double 1   multiplies every damping coefficient (sweeps)
+//   <any coefficient name> double   replaces that coefficient (FLU, as in the URDF)
+#ifndef FATHOM_PLUGINS_HYDRODYNAMICS_HYDRO_COEFFICIENTS_H_
+#define FATHOM_PLUGINS_HYDRODYNAMICS_HYDRO_COEFFICIENTS_H_
+
+#include <fathom/math/fossen.h>
+
+#include <map>
+#include <string>
+#include <vector>
+
+namespace fathom::hydro {
+
+using math::Matrix6d;
+using math::Matrix6x36d;
+using math::Vector6d;
+
+inline const char* ForceLetters() { return "xyzkmn"; }
+inline const char* VelocityLetters() { return "UVWPQR"; }
+
+inline std::string AddedMassName(int i, int j) {
+  return std::string(1, ForceLetters()[i]) + "Dot" + VelocityLetters()[j];
+}
+inline std::string LinearName(int i, int j) { return std::string(1, ForceLetters()[i]) + VelocityLetters()[j]; }
+inline std::string QuadraticName(int i, int j, int k) {
+  return LinearName(i, j) + "abs" + VelocityLetters()[k];
+}
+
+// Every coefficient name this plugin knows (36 + 36 + 216).
+inline std::vector<std::string> AllCoefficientNames() {
+  std::vector<std::string> out;
+  for (int i = 0; i < 6; ++i)
+    for (int j = 0; j < 6; ++j) out.push_back(AddedMassName(i, j));
+  for (int i = 0; i < 6; ++i)
+    for (int j = 0; j < 6; ++j) out.push_back(LinearName(i, j));
+  for (int i = 0; i < 6; ++i)
+    for (int j = 0; j < 6; ++j)
+      for (int k = 0; k < 6; ++k) out.push_back(QuadraticName(i, j, k));
+  return out;
+}
+
+struct Coefficients {
+  Matrix6d M_A = Matrix6d::Zero();      // positive-definite added mass, FRD
+  Matrix6d D_lin = Matrix6d::Zero();    // Fossen-negative, FRD
+  Matrix6x36d D_quad = Matrix6x36d::Zero();
+};
+
+// From gz-sim named coefficients (FLU link frame) to FRD matrices. Names not in
+// the map are zero.
+inline Coefficients FromNamed(const std::map<std::string, double>& named, double damping_scale = 1.0) {
+  const double s[6] = {1, -1, -1, 1, -1, -1};
+  const auto get = [&](const std::string& n) {
+    auto it = named.find(n);
+    return it == named.end() ? 0.0 : it->second;
+  };
+  Coefficients c;
+  for (int i = 0; i < 6; ++i)
+    for (int j = 0; j < 6; ++j) {
+      c.M_A(i, j) = -get(AddedMassName(i, j)) * s[i] * s[j];
+      c.D_lin(i, j) = damping_scale * get(LinearName(i, j)) * s[i] * s[j];
+      for (int k = 0; k < 6; ++k)
+        c.D_quad(i, math::QuadraticIndex(j, k)) = damping_scale * get(QuadraticName(i, j, k)) * s[i] * s[j];
+    }
+  return c;
+}
+
+// The hydrodynamic force on the body (everything but M_A nu_dot), body FRD.
+inline Vector6d HydrodynamicForce(const Coefficients& c, const Vector6d& nu_r, bool coriolis) {
+  Vector6d f = math::LinearDamping(c.D_lin, nu_r) + math::QuadraticDamping(c.D_quad, nu_r);
+  if (coriolis) f -= math::CoriolisFromMass(c.M_A, nu_r) * nu_r;
+  return f;
+}
+
+}  // namespace fathom::hydro
+
+#endif  // FATHOM_PLUGINS_HYDRODYNAMICS_HYDRO_COEFFICIENTS_H_

@@ -1,0 +1,119 @@
+// restoring: the manual is plugins/restoring/restoring_model.h.
+#include <fathom/math/fossen.h>
+#include <fathom/plugin.hpp>
+
+#include "../common/gazebo_block.h"
+#include "restoring_model.h"
+
+namespace {
+
+using fathom::restoring::BodyShape;
+
+const std::vector<std::string> kBlockNames = {"fathom::Restoring", "fathom-restoring"};
+
+Eigen::Vector3d FluToFrd(const Eigen::Vector3d& v) { return {v.x(), -v.y(), -v.z()}; }
+
+class Restoring {
+ public:
+  static std::vector<fathom::ParamSpec> Parameters() {
+    using fathom::Param;
+    return {
+        Param("volume", "double", "model", "m^3", "displaced volume when fully submerged"),
+        Param("displaced_mass", "double", "model", "kg", "mass of water displaced when fully submerged"),
+        Param("center_of_buoyancy", "vector", "model", "m", "base_link FLU, like the URDF", 3),
+        Param("surface", "double", "0", "m", "NED z of the water surface (water is below, z > surface)"),
+        Param("partial", "bool", "true", "", "buoyancy follows the submerged part of the collision shapes"),
+    };
+  }
+
+  void Configure(const fathom::Params& params, fathom::Host& host) {
+    const fathom_vehicle_info* v = host.vehicle();
+    if (!v) throw std::runtime_error("restoring is a vehicle plugin: put it inside a <vehicle>");
+    const double rho = host.world().water_density, g = host.world().gravity;
+    double volume = v->mass / rho;
+    Eigen::Vector3d cob_flu = FluToFrd(Eigen::Vector3d(v->cog));  // FRD<->FLU is its own inverse
+    const auto gz = fathom::plugins::ParseGazeboPlugins(host.ModelBlocks());
+    if (const auto* block = fathom::plugins::FindGazeboPlugin(gz, kBlockNames)) {
+      for (const auto& e : block->elements) {
+        const std::string where = std::string(v->model_path) + ": fathom::Restoring block: <" + e.name + ">";
+        if (e.name == "volume" || e.name == "displaced_mass") {
+          double x;
+          if (!fathom::detail::ParseDouble(e.text, &x) || x < 0)
+            throw std::runtime_error(where + ": expected a number >= 0, got '" + e.text + "'");
+          volume = e.name == "volume" ? x : x / rho;
+        } else if (e.name == "center_of_buoyancy") {
+          std::vector<double> c;
+          if (!fathom::detail::ParseVector(e.text, &c) || c.size() != 3)
+            throw std::runtime_error(where + ": expected 3 numbers (base_link FLU, m), got '" + e.text + "'");
+          cob_flu = Eigen::Vector3d(c[0], c[1], c[2]);
+        } else {
+          throw std::runtime_error(where + ": unknown element (expected volume, displaced_mass or center_of_buoyancy)");
+        }
+      }
+    }
+    if (params.Has("volume") && params.Has("displaced_mass"))
+      throw fathom::ParamError("displaced_mass", params.Line("displaced_mass"), "give volume or displaced_mass, not both");
+    if (params.Has("volume")) volume = params.Double("volume", volume);
+    if (params.Has("displaced_mass")) volume = params.Double("displaced_mass", 0) / rho;
+    params.Check(volume >= 0, params.Has("volume") ? "volume" : "displaced_mass", "a value >= 0");
+    if (params.Has("center_of_buoyancy")) {
+      const auto c = params.Vector("center_of_buoyancy", {}, 3);
+      cob_flu = Eigen::Vector3d(c[0], c[1], c[2]);
+    }
+    model_.W = v->mass * g;
+    model_.B = rho * g * volume;
+    model_.r_g = Eigen::Vector3d(v->cog);
+    model_.r_b = FluToFrd(cob_flu);
+    model_.surface = params.Double("surface", 0.0);
+    model_.partial = params.Bool("partial", true);
+    for (const fathom::ShapeInfo& s : host.Collisions()) {
+      const Eigen::Matrix3d R = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(s.R);
+      const Eigen::Vector3d t(s.xyz);
+      BodyShape b;
+      if (s.type == FATHOM_SHAPE_SPHERE) {
+        b.type = BodyShape::Type::kSphere;
+        b.center = t;
+        b.radius = s.size[0];
+      } else if (s.type == FATHOM_SHAPE_BOX) {
+        b.poly = fathom::restoring::Transformed(fathom::restoring::MakeBox(Eigen::Vector3d(s.size)), R, t);
+      } else if (s.type == FATHOM_SHAPE_CYLINDER) {
+        b.poly = fathom::restoring::Transformed(fathom::restoring::MakePrism(s.size[0], s.size[1]), R, t);
+      } else {
+        // A mesh counts as its bounding box in its own frame.
+        Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e300), hi = -lo;
+        for (size_t i = 0; i + 2 < s.vertices.size(); i += 3) {
+          const Eigen::Vector3d q(s.vertices[i], s.vertices[i + 1], s.vertices[i + 2]);
+          lo = lo.cwiseMin(q);
+          hi = hi.cwiseMax(q);
+        }
+        if (s.vertices.empty()) continue;
+        host.Warn("a mesh collision shape counts as its bounding box for partial submersion");
+        b.poly = fathom::restoring::Transformed(fathom::restoring::MakeBox(hi - lo), R, t + R * (0.5 * (lo + hi)));
+      }
+      model_.AddShape(std::move(b));
+    }
+    state_ = host.Signal(FATHOM_SIG_STATE, FATHOM_STATE_SIZE);
+    wrench_ = host.Signal(FATHOM_SIG_WRENCH, 6);
+    host.LogColumn("submerged", &fraction_);
+  }
+
+  void Step(const fathom::StepInfo&) {
+    const Eigen::Vector3d p(state_[FATHOM_X], state_[FATHOM_Y], state_[FATHOM_Z]);
+    const Eigen::Matrix3d R = fathom::math::Rzyx(state_[FATHOM_ROLL], state_[FATHOM_PITCH], state_[FATHOM_YAW]);
+    const fathom::restoring::SubmergedState sub = fathom::restoring::Submersion(model_, p, R);
+    fraction_ = sub.fraction;
+    const auto tau = fathom::restoring::RestoringWrench(model_, sub, R);
+    for (int i = 0; i < 6; ++i) wrench_[i] += tau[i];
+  }
+
+ private:
+  fathom::restoring::RestoringModel model_;
+  const double* state_ = nullptr;
+  double* wrench_ = nullptr;
+  double fraction_ = 1.0;
+};
+
+}  // namespace
+
+FATHOM_PLUGIN(Restoring, "restoring", FATHOM_KIND_ENVIRONMENT, "1.0.0",
+              "weight and buoyancy, with partial submersion of the collision shapes at the surface")
