@@ -102,6 +102,12 @@ RigidBody::RigidBody(const VehicleModel& model, btDiscreteDynamicsWorld* world, 
   body_->setGravity(btVector3(0, 0, 0));
 }
 
+void RigidBody::MakePlanar() {
+  // Bullet's factors are world-frame: no vertical motion, rotation about the vertical only.
+  body_->setLinearFactor(btVector3(1, 1, 0));
+  body_->setAngularFactor(btVector3(0, 0, 1));
+}
+
 RigidBody::~RigidBody() { world_->removeRigidBody(body_.get()); }
 
 Eigen::Matrix3d RigidBody::AttitudeNed() const {

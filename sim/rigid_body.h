@@ -46,6 +46,9 @@ class RigidBody {
   // the current nu.
   void ApplyAcceleration(const Vector6d& nu_dot, const Vector6d& nu);
 
+  // Constrain to surge, sway and yaw (world horizontal plane) for the planar mode.
+  void MakePlanar();
+
   double mass() const { return mass_; }
   const Eigen::Vector3d& cog_frd() const { return r_g_frd_; }
   const Eigen::Matrix3d& inertia_cog_frd() const { return inertia_cog_frd_; }

@@ -133,6 +133,7 @@ class PluginInstance {
     host_.joint_child = &JointChildCb;
     host_.model_block = &ModelBlockCb;
     host_.collision = &CollisionCb;
+    host_.period = static_cast<double>(period_) * step;
   }
   ~PluginInstance() {
     if (self_) desc_->destroy(self_);
@@ -439,6 +440,7 @@ Simulation::Simulation(const WorldSpec& spec, PluginLoader* loader)
     v->body = std::make_unique<RigidBody>(v->model, physics_->world(), Eigen::Vector3d(vs.xyz.data()),
                                           Eigen::Vector3d(vs.rpy.data()), Eigen::Vector3d(vs.uvw.data()),
                                           Eigen::Vector3d(vs.pqr.data()));
+    if (vs.planar) v->body->MakePlanar();
     v->M_RB = math::RigidBodyMass(v->body->mass(), v->body->cog_frd(), v->body->inertia_cog_frd());
     v->info.name = v->spec.name.c_str();
     v->info.model_path = v->model.path.c_str();
@@ -511,6 +513,16 @@ Simulation::Simulation(const WorldSpec& spec, PluginLoader* loader)
       vp->has_actuator |= kind == FATHOM_KIND_ACTUATOR;
       vp->plugins.push_back(std::move(inst));
     }
+    bool has_controller = false, has_allocator = false;
+    for (const auto& p : vp->plugins) {
+      has_controller |= p->kind() == FATHOM_KIND_CONTROLLER;
+      has_allocator |= p->kind() == FATHOM_KIND_ALLOCATOR;
+    }
+    if (has_controller && vp->has_actuator && !has_allocator)
+      throw InputError(spec_.path, vs.line,
+                       "vehicle '" + vs.name + "' has controllers and an actuator plugin but no allocator: the "
+                       "commanded wrench tau would never reach the thrusters. Add an allocator plugin, or drop the "
+                       "actuator to apply tau directly");
   }
   for (auto& v : vehicles_) vehicle_names_.push_back(v->spec.name.c_str());
   world_info_.num_vehicles = static_cast<int32_t>(vehicle_names_.size());
@@ -522,9 +534,14 @@ Simulation::Simulation(const WorldSpec& spec, PluginLoader* loader)
     world_plugins_.push_back(std::move(inst));
   }
   // Configure after every vehicle exists, so world plugins can reach them.
+  // Actuators go first: they publish the thruster geometry allocators read.
   for (auto& p : world_plugins_) p->Configure();
-  for (auto& v : vehicles_)
-    for (auto& p : v->plugins) p->Configure();
+  for (auto& v : vehicles_) {
+    for (auto& p : v->plugins)
+      if (p->kind() == FATHOM_KIND_ACTUATOR) p->Configure();
+    for (auto& p : v->plugins)
+      if (p->kind() != FATHOM_KIND_ACTUATOR) p->Configure();
+  }
 }
 
 Simulation::~Simulation() {
@@ -602,6 +619,13 @@ bool Simulation::Step() {
   const bool last = step_ == total_steps_;
   for (auto& v : vehicles_) {
     v->body->ReadState(v->state);
+    if (v->spec.planar) {
+      // Bullet's plane constraint holds these to round-off (1e-10 rad over a
+      // minute); the planar state is exactly level at its depth.
+      v->state[FATHOM_Z] = v->spec.xyz[2];
+      v->state[FATHOM_ROLL] = v->state[FATHOM_PITCH] = 0.0;
+      v->state[FATHOM_W] = v->state[FATHOM_P] = v->state[FATHOM_Q] = 0.0;
+    }
     CheckFinite(*v);
     if (!v->has_sensor) std::memcpy(v->state_meas, v->state, sizeof(double) * 12);
   }
@@ -609,6 +633,12 @@ bool Simulation::Step() {
   RunPhase(FATHOM_KIND_GUIDANCE, last);
   RunPhase(FATHOM_KIND_CONTROLLER, last);
   RunPhase(FATHOM_KIND_ALLOCATOR, last);
+  for (auto& v : vehicles_) {
+    for (int k = 0; k < 6; ++k) v->wrench[k] = v->has_actuator ? 0.0 : v->tau[k];
+  }
+  RunPhase(FATHOM_KIND_ACTUATOR, last);
+  RunPhase(FATHOM_KIND_ENVIRONMENT, last);
+  // Record: the state at t with everything computed for the step that starts at t.
   if (step_ % log_period_ == 0)
     for (auto& v : vehicles_) {
       if (!v->log.is_open()) continue;
@@ -620,11 +650,6 @@ bool Simulation::Step() {
     Finish();
     return false;
   }
-  for (auto& v : vehicles_) {
-    for (int k = 0; k < 6; ++k) v->wrench[k] = v->has_actuator ? 0.0 : v->tau[k];
-  }
-  RunPhase(FATHOM_KIND_ACTUATOR, last);
-  RunPhase(FATHOM_KIND_ENVIRONMENT, last);
   for (auto& v : vehicles_) {
     // (M_RB + M_A) nu_dot = tau_ext - C_RB(nu) nu; M_A and the hydrodynamic
     // forces come from the environment plugins through the bus.
@@ -638,7 +663,22 @@ bool Simulation::Step() {
     }
     const math::Vector6d rhs =
         Eigen::Map<const math::Vector6d>(v->wrench) - math::CoriolisFromMass(v->M_RB, nu) * nu;
-    const math::Vector6d nu_dot = v->lu.solve(rhs);
+    math::Vector6d nu_dot = v->lu.solve(rhs);
+    if (v->spec.planar) {
+      // Thesis eq. 3.16: the planar restriction drops heave, roll and pitch. With
+      // w = p = q = 0 the surge, sway and yaw rows of the 6x6 system then solve
+      // the 3x3 block of M exactly.
+      const int keep[3] = {0, 1, 5};
+      Eigen::Matrix3d M3;
+      Eigen::Vector3d r3;
+      for (int i = 0; i < 3; ++i) {
+        r3[i] = rhs[keep[i]];
+        for (int j = 0; j < 3; ++j) M3(i, j) = M(keep[i], keep[j]);
+      }
+      const Eigen::Vector3d a3 = M3.partialPivLu().solve(r3);
+      nu_dot.setZero();
+      for (int i = 0; i < 3; ++i) nu_dot[keep[i]] = a3[i];
+    }
     Eigen::Map<math::Vector6d>(v->accel) = nu_dot;
     v->body->ApplyAcceleration(nu_dot, nu);
   }

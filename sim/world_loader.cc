@@ -313,7 +313,13 @@ WorldSpec Parse(XMLDocument& doc, const std::string& path, const std::vector<Set
   for (const XMLElement* v = root->FirstChildElement("vehicle"); v; v = v->NextSiblingElement("vehicle")) {
     VehicleSpec vs;
     vs.line = v->GetLineNum();
-    ck.Attributes(v, {"name", "model"}, {"name", "model"});
+    ck.Attributes(v, {"name", "model", "mode"}, {"name", "model"});
+    if (const char* mode = v->Attribute("mode")) {
+      const std::string m = mode;
+      if (m != "6dof" && m != "planar")
+        ck.Fail(v, "<vehicle mode>: expected '6dof' or 'planar', got '" + m + "'" + DidYouMean(m, {"6dof", "planar"}));
+      vs.planar = m == "planar";
+    }
     vs.name = ck.Name(v, "name");
     if (!vehicle_names.insert(vs.name).second) ck.Fail(v, "a vehicle named '" + vs.name + "' exists already");
     fs::path model = v->Attribute("model");
@@ -334,6 +340,8 @@ WorldSpec Parse(XMLDocument& doc, const std::string& path, const std::vector<Set
       vs.uvw = ck.Vector3(p, "uvw");
       vs.pqr = ck.Vector3(p, "pqr");
     }
+    if (vs.planar && (vs.rpy[0] != 0 || vs.rpy[1] != 0 || vs.uvw[2] != 0 || vs.pqr[0] != 0 || vs.pqr[1] != 0))
+      ck.Fail(v, "vehicle '" + vs.name + "' is planar: it must start level (roll = pitch = 0) with w = p = q = 0");
     std::set<std::string> plugin_names;
     for (const XMLElement* p = v->FirstChildElement("plugin"); p; p = p->NextSiblingElement("plugin")) {
       PluginSpec ps = ReadPlugin(ck, p, w.step);

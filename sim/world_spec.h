@@ -32,6 +32,9 @@ struct VehicleSpec {
   std::array<double, 3> rpy{};  // rad
   std::array<double, 3> uvw{};  // FRD, m/s
   std::array<double, 3> pqr{};  // FRD, rad/s
+  // Planar 3-DOF mode (thesis section 3.4): surge, sway and yaw only, at constant
+  // depth, level; heave, roll and pitch accelerations are held at zero.
+  bool planar = false;
   std::vector<PluginSpec> plugins;
   int line = 0;
 };

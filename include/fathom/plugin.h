@@ -152,6 +152,9 @@ typedef struct fathom_host {
   const char* (*model_block)(void* ctx, int32_t index);
   /* Collision shape `index` (0..n-1) of the vehicle; returns 0 past the end. */
   int32_t (*collision)(void* ctx, int32_t index, fathom_shape_info* out);
+  /* This instance's update period (s): 1/rate, or the physics step when the
+   * world gives no rate. Known at configure time. */
+  double period;
 } fathom_host;
 
 typedef struct fathom_step_info {

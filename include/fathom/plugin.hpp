@@ -266,6 +266,8 @@ class Host {
     return out;
   }
   uint64_t seed() const { return h_->seed; }
+  // Update period in seconds (1/rate, or the physics step).
+  double period() const { return h_->period; }
   bool owns(int dof) const { return h_->owned[dof] != 0; }
   const fathom_world_info& world() const { return *h_->world; }
   const fathom_vehicle_info* vehicle() const { return h_->vehicle; }

@@ -43,6 +43,8 @@ FossenModel BlueRov(bool restoring = true) {
   return f;
 }
 
+double frames_wrap(double a) { return std::atan2(std::sin(a), std::cos(a)); }
+
 std::string Vec(const Vector6d& v) {
   std::ostringstream s;
   s.precision(17);
@@ -326,6 +328,69 @@ TEST(Hydrodynamics, ModelWithoutBlockWarnsAndBadCoefficientIsAnError) {
   } catch (const std::exception& e) {
     EXPECT_NE(std::string(e.what()).find("did you mean 'xDotU'"), std::string::npos) << e.what();
   }
+}
+
+TEST(Hydrodynamics, PlanarModeIsThesisEquation316Exactly) {
+  // MEDUSA (thesis Table 3.2) in the planar 3-DOF mode: at every step the
+  // engine's acceleration equals eq. 3.16 evaluated on its own state, and the
+  // trajectory follows an RK4 integration of eq. 3.12 + 3.16.
+  const std::string world = R"(<world name="planar"><physics step="0.001" duration="60"/>
+    <vehicle name="medusa" model="@MODELS@/medusa/medusa.urdf" mode="planar">
+      <pose xyz="0 0 0.5" rpy="0 0 0.4"/>
+      <plugin file="scripted_wrench">
+        <constant wrench="20 0 0 0 0 0"/>
+        <sine amplitude="0 5 0 0 0 2" frequency="0.05"/>
+      </plugin>
+      <plugin file="hydrodynamics"/>
+      <plugin file="restoring"/>
+    </vehicle></world>)";
+  const double m_u = 30 + 25.0, m_v = 30 + 2.325, m_r = 4.14 + 8.69;
+  double worst = 0;
+  int checked = 0;
+  auto b = testing::BuildWorld(world);
+  while (b.sim->Step()) {
+    const double* s = b.sim->state(0);
+    const double* tau = b.sim->signal(0, "tau");
+    const double* acc = b.sim->signal(0, "accel");
+    const Eigen::Vector3d expected = test_support::Planar3DofAcceleration(
+        m_u, m_v, m_r, -0.2, -19.5, -55.117, -147.9, -4.14, -6.23, Eigen::Vector3d(s[6], s[7], s[11]),
+        Eigen::Vector3d(tau[0], tau[1], tau[5]));
+    const Eigen::Vector3d got(acc[0], acc[1], acc[5]);
+    worst = std::max(worst, (got - expected).norm() / std::max(1e-9, expected.norm()));
+    EXPECT_EQ(acc[2], 0.0);
+    EXPECT_EQ(acc[3], 0.0);
+    EXPECT_EQ(acc[4], 0.0);
+    ++checked;
+  }
+  EXPECT_EQ(checked, 60000);
+  EXPECT_LT(worst, 1e-12);
+  const double* f = b.sim->state(0);
+  EXPECT_EQ(f[FATHOM_Z], 0.5);  // constant depth, level, even though MEDUSA is buoyant
+  EXPECT_EQ(f[FATHOM_ROLL], 0.0);
+  EXPECT_EQ(f[FATHOM_PITCH], 0.0);
+
+  test_support::Planar3DofModel p;
+  p.m_u = m_u;
+  p.m_v = m_v;
+  p.m_r = m_r;
+  p.Xu = -0.2;
+  p.Xuu = -19.5;
+  p.Yv = -55.117;
+  p.Yvv = -147.9;
+  p.Nr = -4.14;
+  p.Nrr = -6.23;
+  Eigen::Matrix<double, 6, 1> s0;
+  s0 << 0, 0, 0.4, 0, 0, 0;
+  const auto ref = test_support::IntegratePlanar3Dof(p, s0, 60, 1e-3, [](double t, const Eigen::Matrix<double, 6, 1>&) {
+    const double w = std::sin(2 * M_PI * 0.05 * t);
+    return Eigen::Vector3d(20, 5 * w, 2 * w);
+  });
+  const double path = std::hypot(ref[0], ref[1]);
+  EXPECT_NEAR(f[FATHOM_X], ref[0], 1e-3 * path);
+  EXPECT_NEAR(f[FATHOM_Y], ref[1], 1e-3 * path);
+  EXPECT_NEAR(f[FATHOM_YAW], frames_wrap(ref[2]), 1e-3);
+  EXPECT_NEAR(f[FATHOM_U], ref[3], 1e-3 * std::fabs(ref[3]));
+  EXPECT_NEAR(f[FATHOM_R], ref[5], 1e-3 * std::max(0.05, std::fabs(ref[5])));
 }
 
 }  // namespace

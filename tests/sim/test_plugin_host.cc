@@ -151,14 +151,14 @@ TEST(PluginHost, StepFailureStopsTheRunWithTime) {
 }
 
 TEST(PluginHost, PluginRunsAtItsRateWithZeroOrderHold) {
-  // 1 s at 1 kHz physics: a 10 Hz environment plugin steps at t = 0, 0.1, ..., 0.9.
+  // 1 s at 1 kHz physics: a 10 Hz plugin steps at t = 0, 0.1, ..., 1.0 (the
+  // phases also run at the final time, for its log row).
   auto b = BuildWorld(World("<plugin file=\"test_probe\" rate=\"10\"/>"));
   b.sim->Run();
-  EXPECT_EQ(b.sim->metrics().at("rov").at("test_probe").at("steps"), 10.0);
-  // The environment phase does not run at the final time (no step follows it).
+  EXPECT_EQ(b.sim->metrics().at("rov").at("test_probe").at("steps"), 11.0);
   auto c = BuildWorld(World("<plugin file=\"test_probe\"/>"));
   c.sim->Run();
-  EXPECT_EQ(c.sim->metrics().at("rov").at("test_probe").at("steps"), 1000.0);
+  EXPECT_EQ(c.sim->metrics().at("rov").at("test_probe").at("steps"), 1001.0);
 }
 
 TEST(PluginHost, ControllerHoldsItsOutputBetweenUpdates) {
