@@ -4,8 +4,13 @@
 //   (M_RB + M_A) nu_dot + C_RB(nu) nu + C_A(nu_r) nu_r + D(nu_r) nu_r + g(eta) = tau,
 //   nu_r = nu - nu_c   (nu_c: the "current" bus signal, body FRD)
 // This plugin contributes M_A (bus "added_mass", once, at configure) and the
-// force  tau_h = -C_A(nu_r) nu_r + D_lin nu_r + D_quad (nu_r (x) |nu_r|)  (bus
-// "wrench", every step). The host solves the full 6x6 system for nu_dot each
+// force  tau_h = -C_A(nu_r) nu_r + D_lin nu_r + D_quad (nu_r (x) |nu_r|)
+//               + M_A nu_c_dot                                   (bus "wrench")
+// every step. The last term makes the added mass act on the relative
+// acceleration, M_A nu_r_dot, as Fossen (2011, section 10.3) has it for a
+// current that is constant in NED: then nu_c_dot = [-omega x v_c; 0] in the body.
+// It vanishes without current or rotation; relative_added_mass="false" drops it
+// to get the literal (M_RB + M_A) nu_dot of thesis eq. 3.10. The host solves the full 6x6 system for nu_dot each
 // step, so added mass is stable for any ratio M_A / M_RB, anisotropic and with
 // off-diagonal terms (see sim/rigid_body.h for what happens during contacts).
 //
@@ -27,6 +32,7 @@
 //   added_mass  bool  true   include M_A (and C_A)
 //   coriolis    bool  true   include C_A(nu_r) nu_r
 //   scale_damping double 1   multiplies every damping coefficient (sweeps)
+//   relative_added_mass bool true  include M_A nu_c_dot (see above)
 //   <any coefficient name> double   replaces that coefficient (FLU, as in the URDF)
 #ifndef FATHOM_PLUGINS_HYDRODYNAMICS_HYDRO_COEFFICIENTS_H_
 #define FATHOM_PLUGINS_HYDRODYNAMICS_HYDRO_COEFFICIENTS_H_
@@ -97,6 +103,13 @@ inline Vector6d HydrodynamicForce(const Coefficients& c, const Vector6d& nu_r, b
   Vector6d f = math::LinearDamping(c.D_lin, nu_r) + math::QuadraticDamping(c.D_quad, nu_r);
   if (coriolis) f -= math::CoriolisFromMass(c.M_A, nu_r) * nu_r;
   return f;
+}
+
+// nu_c_dot in the body for a current constant in NED: the body sees it turn.
+inline Vector6d CurrentAcceleration(const Vector6d& nu, const Vector6d& nu_c) {
+  Vector6d a = Vector6d::Zero();
+  a.head<3>() = -nu.tail<3>().cross(nu_c.head<3>());
+  return a;
 }
 
 }  // namespace fathom::hydro

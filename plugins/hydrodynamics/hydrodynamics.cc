@@ -27,6 +27,8 @@ class Hydrodynamics {
         Param("added_mass", "bool", "true", "", "include the added mass M_A and its Coriolis term"),
         Param("coriolis", "bool", "true", "", "include the added-mass Coriolis term C_A(nu_r) nu_r"),
         Param("scale_damping", "double", "1", "", "factor on every damping coefficient"),
+        Param("relative_added_mass", "bool", "true", "",
+              "M_A acts on the relative acceleration (adds M_A nu_c_dot; Fossen 2011 10.3)"),
     };
     for (const std::string& n : fathom::hydro::AllCoefficientNames())
       p.push_back(Param(n, "double", "model", "SNAME", "replaces the model's coefficient (base_link FLU, Fossen sign)"));
@@ -64,7 +66,7 @@ class Hydrodynamics {
       }
     }
     for (const auto& e : params.entries())
-      if (e.key != "added_mass" && e.key != "coriolis" && e.key != "scale_damping")
+      if (e.key != "added_mass" && e.key != "coriolis" && e.key != "scale_damping" && e.key != "relative_added_mass")
         named[e.key] = params.Double(e.key, 0.0);
     use_added_mass = params.Bool("added_mass", use_added_mass);
     use_coriolis = params.Bool("coriolis", use_coriolis) && use_added_mass;
@@ -74,6 +76,7 @@ class Hydrodynamics {
     coeffs_ = fathom::hydro::FromNamed(named, scale);
     if (!use_added_mass) coeffs_.M_A.setZero();
     coriolis_ = use_coriolis;
+    relative_ = params.Bool("relative_added_mass", true) && use_added_mass;
     // M_RB + M_A must stay positive definite; M_A itself usually is.
     const Eigen::Map<const Eigen::Matrix<double, 6, 6, Eigen::RowMajor>> M_RB(v->mrb);
     const fathom::math::Matrix6d M = M_RB + coeffs_.M_A;
@@ -91,15 +94,20 @@ class Hydrodynamics {
   }
 
   void Step(const fathom::StepInfo&) {
-    fathom::math::Vector6d nu_r;
-    for (int i = 0; i < 6; ++i) nu_r[i] = state_[FATHOM_U + i] - current_[i];
-    const fathom::math::Vector6d f = fathom::hydro::HydrodynamicForce(coeffs_, nu_r, coriolis_);
+    fathom::math::Vector6d nu, nu_c;
+    for (int i = 0; i < 6; ++i) {
+      nu[i] = state_[FATHOM_U + i];
+      nu_c[i] = current_[i];
+    }
+    fathom::math::Vector6d f = fathom::hydro::HydrodynamicForce(coeffs_, nu - nu_c, coriolis_);
+    if (relative_) f += coeffs_.M_A * fathom::hydro::CurrentAcceleration(nu, nu_c);
     for (int i = 0; i < 6; ++i) wrench_[i] += f[i];
   }
 
  private:
   Coefficients coeffs_;
   bool coriolis_ = true;
+  bool relative_ = true;
   const double* state_ = nullptr;
   const double* current_ = nullptr;
   double* wrench_ = nullptr;

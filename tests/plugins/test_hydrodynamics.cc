@@ -330,6 +330,47 @@ TEST(Hydrodynamics, ModelWithoutBlockWarnsAndBadCoefficientIsAnError) {
   }
 }
 
+// Galilean invariance (Fossen 2011, Property 10.1 and section 10.3): in a
+// current that is constant in NED the motion relative to the water is the
+// still-water motion, so the trajectory is the still-water one carried along
+// by v_c t. This holds only if the added mass acts on the relative
+// acceleration, M_A nu_r_dot, so it checks that term.
+// The vehicle starts at rest relative to the water (uvw = the current, heading north).
+std::string CurrentWorld(const std::string& current, const std::string& hydro_attrs, const std::string& uvw) {
+  return R"(<world name="drift"><physics step="0.001" duration="40"/>)" + current + R"(
+    <vehicle name="rov" model="@MODELS@/bluerov2_heavy/bluerov2_heavy.urdf">
+      <pose xyz="0 0 5" rpy="0 0 0"/><velocity uvw=")" + uvw + R"("/>
+      <plugin file="scripted_wrench">
+        <constant wrench="8 0 0 0 0 0"/><sine amplitude="0 2 1 0.05 0.03 0.3" frequency="0.07"/>
+      </plugin>
+      <plugin file="hydrodynamics" )" + hydro_attrs + R"(/>
+      <plugin file="restoring"/>
+    </vehicle></world>)";
+}
+
+TEST(Hydrodynamics, ConstantCurrentCarriesTheStillWaterMotion) {
+  const Eigen::Vector3d vc(0.2, -0.1, 0.0);
+  const std::string current = "<plugin file=\"current\" velocity=\"0.2 -0.1 0\" log=\"false\"/>";
+  auto still = testing::RunWorld(CurrentWorld("", "", "0 0 0"), 1000);
+  auto moving = testing::RunWorld(CurrentWorld(current, "", "0.2 -0.1 0"), 1000);
+  auto literal = testing::RunWorld(CurrentWorld(current, "relative_added_mass=\"false\"", "0.2 -0.1 0"), 1000);
+  double worst = 0, worst_literal = 0, travel = 0;
+  for (size_t k = 0; k < still.samples[0].size(); ++k) {
+    const auto& a = still.samples[0][k].state;
+    const auto& b = moving.samples[0][k].state;
+    const auto& c = literal.samples[0][k].state;
+    const double t = still.samples[0][k].t;
+    const Eigen::Vector3d pa(a[0], a[1], a[2]), pb(b[0], b[1], b[2]), pc(c[0], c[1], c[2]);
+    worst = std::max(worst, (pb - pa - vc * t).norm());
+    worst_literal = std::max(worst_literal, (pc - pa - vc * t).norm());
+    travel = std::max(travel, pa.norm());
+  }
+  std::printf("[current] deviation from still water + v_c t over 40 s: %.2e m with M_A nu_r_dot, %.2e m without "
+              "(path %.1f m)\n", worst, worst_literal, travel);
+  EXPECT_LT(worst, 1e-3 * travel);
+  EXPECT_GT(worst_literal, 10 * worst);  // the literal form breaks the invariance measurably
+}
+
 TEST(Hydrodynamics, PlanarModeIsThesisEquation316Exactly) {
   // MEDUSA (thesis Table 3.2) in the planar 3-DOF mode: at every step the
   // engine's acceleration equals eq. 3.16 evaluated on its own state, and the

@@ -1,0 +1,173 @@
+// disturbance: the manual is plugins/disturbance/disturbance_model.h.
+#include <fathom/plugin.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "disturbance_model.h"
+
+namespace {
+
+using fathom::Params;
+using fathom::ParamError;
+using fathom::disturbance::Disturbance;
+using fathom::disturbance::Vector6d;
+
+// " (did you mean 'x'?)" for a near miss among `choices`, else the list.
+std::string Suggest(const std::string& word, const std::vector<std::string>& choices) {
+  std::string best;
+  size_t best_d = word.size() + 1;
+  for (const std::string& c : choices) {
+    std::vector<size_t> prev(c.size() + 1), cur(c.size() + 1);
+    for (size_t j = 0; j <= c.size(); ++j) prev[j] = j;
+    for (size_t i = 1; i <= word.size(); ++i) {
+      cur[0] = i;
+      for (size_t j = 1; j <= c.size(); ++j)
+        cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (word[i - 1] == c[j - 1] ? 0 : 1)});
+      std::swap(prev, cur);
+    }
+    if (prev[c.size()] < best_d) best_d = prev[c.size()], best = c;
+  }
+  if (!best.empty() && best_d <= std::max<size_t>(2, word.size() / 3)) return " (did you mean '" + best + "'?)";
+  std::string list;
+  for (size_t i = 0; i < choices.size(); ++i) list += (i ? ", '" : "'") + choices[i] + "'";
+  return " (expected one of " + list + ")";
+}
+
+std::string Join(const std::vector<std::string>& names) {
+  std::string s;
+  for (size_t i = 0; i < names.size(); ++i) s += (i ? ", '" : "'") + names[i] + "'";
+  return s;
+}
+
+Vector6d Vec6(const Params& p, const std::string& key) {
+  const std::vector<double> v = p.Vector(key, {0, 0, 0, 0, 0, 0}, 6);
+  return Eigen::Map<const Vector6d>(v.data());
+}
+
+class DisturbancePlugin {
+ public:
+  static std::vector<fathom::ParamSpec> Parameters() {
+    using fathom::Param;
+    return {
+        Param("vehicle", "string", "", "", "vehicle it acts on (default: the only vehicle)"),
+        Param("frame", "string", "body", "", "body (FRD, turns with the vehicle) or world (NED axes)"),
+        Param("from", "double", "0", "s", "start time (inclusive)"),
+        Param("to", "double", "inf", "s", "end time (exclusive), after from"),
+        Param("wrench", "vector", "", "N, N m", "constant wrench X Y Z K M N", 6),
+        Param("amplitude", "vector", "", "N, N m", "sine amplitude per component (instead of wrench)", 6),
+        Param("frequency", "double", "", "Hz", "sine frequency > 0 (with amplitude)"),
+        Param("phase", "double", "0", "rad", "sine phase at t = from"),
+        Param("offset", "vector", "0 0 0 0 0 0", "N, N m", "added to the sine", 6),
+    };
+  }
+
+  void Configure(const Params& params, fathom::Host& host) {
+    Disturbance d;
+    // The vehicle.
+    std::vector<std::string> names;
+    for (int i = 0; i < host.world().num_vehicles; ++i) names.emplace_back(host.world().vehicle_names[i]);
+    std::string vehicle = params.String("vehicle", "");
+    if (host.vehicle()) {
+      const std::string own = host.vehicle()->name;
+      if (!vehicle.empty() && vehicle != own)
+        throw ParamError("vehicle", params.Line("vehicle"),
+                         "this disturbance is inside vehicle '" + own + "' but names vehicle '" + vehicle +
+                             "': move it under <world> to act on another vehicle");
+      vehicle = own;
+    } else if (!params.Has("vehicle")) {
+      if (names.size() != 1)
+        throw ParamError("vehicle", params.line(),
+                         names.empty() ? std::string("the world has no vehicle to disturb")
+                                       : "missing 'vehicle': the world has " + std::to_string(names.size()) +
+                                             " vehicles (" + Join(names) + ")");
+      vehicle = names.front();
+    } else if (std::find(names.begin(), names.end(), vehicle) == names.end()) {
+      throw ParamError("vehicle", params.Line("vehicle"),
+                       "no vehicle named '" + vehicle + "' in this world" + Suggest(vehicle, names));
+    }
+
+    const std::string frame = params.String("frame", "body");
+    if (frame != "body" && frame != "world")
+      throw ParamError("frame", params.Line("frame"),
+                       "expected 'body' or 'world', got '" + frame + "'" + Suggest(frame, {"body", "world"}));
+    d.frame = frame == "world" ? Disturbance::Frame::kWorld : Disturbance::Frame::kBody;
+
+    d.from = params.Double("from", 0.0);
+    d.to = params.Double("to", std::numeric_limits<double>::infinity());
+    if (!(d.to > d.from))
+      throw ParamError("to", params.Line("to"),
+                       "expected an end time after from=" + fathom::FormatDouble(d.from) + " s, got to=" +
+                           params.String("to"));
+
+    const bool constant = params.Has("wrench"), sine = params.Has("amplitude");
+    if (constant == sine)
+      throw ParamError(constant ? "amplitude" : "wrench", params.Line(constant ? "amplitude" : "wrench"),
+                       constant ? "give either wrench (constant) or amplitude (sine), not both"
+                                : "missing the shape: wrench=\"X Y Z K M N\" (constant) or amplitude=... "
+                                  "frequency=... (sine)");
+    if (constant) {
+      d.shape = Disturbance::Shape::kConstant;
+      d.wrench = Vec6(params, "wrench");
+      for (const char* k : {"frequency", "phase", "offset"})
+        if (params.Has(k))
+          throw ParamError(k, params.Line(k), std::string("'") + k + "' belongs to the sine shape (amplitude=...)");
+    } else {
+      d.shape = Disturbance::Shape::kSine;
+      d.amplitude = Vec6(params, "amplitude");
+      d.offset = Vec6(params, "offset");
+      if (!params.Has("frequency"))
+        throw ParamError("frequency", params.line(), "missing 'frequency' (Hz) of the sine");
+      d.frequency = params.Double("frequency", 0.0);
+      params.Check(d.frequency > 0, "frequency", "a frequency > 0 Hz");
+      d.phase = params.Double("phase", 0.0);
+    }
+    d_ = d;
+
+    step_ = host.world().step;
+    tol_ = 1e-6 * step_;
+    const std::string prefix = host.vehicle() ? "" : vehicle + "/";
+    state_ = host.Signal((prefix + FATHOM_SIG_STATE).c_str(), FATHOM_STATE_SIZE);
+    wrench_ = host.Signal((prefix + FATHOM_SIG_WRENCH).c_str(), 6);
+    total_ = host.Signal((prefix + "disturbance").c_str(), 6);
+    // The first disturbance of a vehicle logs the sum; later ones find the columns taken.
+    static const char* const kCols[6] = {"dist_X", "dist_Y", "dist_Z", "dist_K", "dist_M", "dist_N"};
+    const fathom_host* h = host.raw();
+    for (int i = 0; i < 6; ++i) h->log_column(h->ctx, (prefix + kCols[i]).c_str(), total_ + i);
+    last_.setZero();
+  }
+
+  void Reset() {
+    for (int i = 0; i < 6; ++i) total_[i] -= last_[i];
+    last_.setZero();
+  }
+
+  void Step(const fathom::StepInfo& info) {
+    if (std::fabs(info.dt - step_) > 1e-9 * step_)
+      throw std::runtime_error("a disturbance must run every physics step (its wrench is rebuilt each step): "
+                               "remove rate= from this plugin");
+    const Vector6d w = fathom::disturbance::BodyWrench(d_, info.t, state_[FATHOM_ROLL], state_[FATHOM_PITCH],
+                                                       state_[FATHOM_YAW], tol_);
+    for (int i = 0; i < 6; ++i) {
+      wrench_[i] += w[i];
+      total_[i] += w[i] - last_[i];
+    }
+    last_ = w;
+  }
+
+ private:
+  Disturbance d_;
+  double step_ = 0.0, tol_ = 0.0;
+  const double* state_ = nullptr;
+  double* wrench_ = nullptr;
+  double* total_ = nullptr;
+  Vector6d last_ = Vector6d::Zero();
+};
+
+}  // namespace
+
+FATHOM_PLUGIN(DisturbancePlugin, "disturbance", FATHOM_KIND_ENVIRONMENT, "1.0.0",
+              "external wrench on a vehicle over a time window: constant or sine, body or world frame")
