@@ -16,6 +16,7 @@ Eigen::Vector3d RpyFromRotation(const Eigen::Matrix3d& R) {
 }
 
 double WrapAngle(double a) {
+  if (a > -M_PI && a <= M_PI) return a;  // keep full relative precision
   const double two_pi = 2.0 * M_PI;
   a = std::fmod(a + M_PI, two_pi);
   if (a <= 0.0) a += two_pi;

@@ -162,8 +162,12 @@ class PluginInstance {
     std::set<std::string> given;
     for (const ParamEntry& p : spec_.params) {
       const fathom_param_info* info = nullptr;
-      for (int i = 0; i < desc_->num_params; ++i)
+      bool group = false;  // an empty element <g/> whose declared keys are "g.*"
+      for (int i = 0; i < desc_->num_params; ++i) {
         if (p.key == desc_->params[i].name) info = &desc_->params[i];
+        group |= p.value.empty() && std::strncmp(desc_->params[i].name, (p.key + ".").c_str(), p.key.size() + 1) == 0;
+      }
+      if (!info && group) continue;
       if (!info)
         throw InputError(file, p.line,
                          Label() + ": unknown parameter '" + p.key + "'" + DidYouMean(p.key, names));

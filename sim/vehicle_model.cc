@@ -10,6 +10,7 @@
 #include <functional>
 
 #include "sim/error.h"
+#include "sim/xml_error.h"
 
 namespace fathom {
 namespace {
@@ -52,7 +53,9 @@ void LoadMesh(Shape* s, const std::string& urdf_path) {
       s->mesh_path, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_PreTransformVertices);
   if (!scene || !scene->mRootNode || scene->mNumMeshes == 0)
     throw InputError(urdf_path, 0,
-                     "cannot read mesh " + s->mesh_path + ": " + std::string(importer.GetErrorString()));
+                     "cannot read mesh " + s->mesh_path + ": " +
+                         (*importer.GetErrorString() ? std::string(importer.GetErrorString())
+                                                     : std::string("no meshes in it (corrupt or unsupported format)")));
   for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
     const aiMesh* mesh = scene->mMeshes[m];
     const unsigned base = static_cast<unsigned>(s->vertices.size());
@@ -113,10 +116,7 @@ VehicleModel LoadVehicleModel(const std::string& urdf_path) {
   tinyxml2::XMLDocument doc;
   if (doc.LoadFile(vm.path.c_str()) != tinyxml2::XML_SUCCESS) {
     if (!fs::is_regular_file(vm.path)) throw InputError(vm.path, 0, "cannot read the model file");
-    std::string err = doc.ErrorStr() ? doc.ErrorStr() : "parse error";
-    const size_t colon = err.find(": ");
-    if (colon != std::string::npos) err = err.substr(colon + 2);
-    throw InputError(vm.path, doc.ErrorLineNum(), "malformed XML: " + err);
+    throw InputError(vm.path, doc.ErrorLineNum(), XmlErrorMessage(doc));
   }
   const tinyxml2::XMLElement* robot = doc.RootElement();
   if (!robot || std::string(robot->Name()) != "robot")

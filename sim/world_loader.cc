@@ -7,10 +7,12 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <set>
 #include <sstream>
 
 #include "sim/error.h"
+#include "sim/xml_error.h"
 #include "sim/suggest.h"
 
 namespace fathom {
@@ -143,18 +145,25 @@ class Checker {
 
 const std::vector<std::string> kPluginReserved = {"file", "name", "rate", "dofs"};
 
-void Flatten(const XMLElement* e, const std::string& prefix, int index, std::vector<ParamEntry>* out) {
-  for (const XMLAttribute* a = e->FirstAttribute(); a; a = a->Next())
-    out->push_back({prefix + a->Name(), a->Value(), e->GetLineNum(), index});
-  if (const char* text = e->GetText()) {
-    std::string t(text);
-    if (t.find_first_not_of(" \t\r\n") != std::string::npos && !prefix.empty())
-      out->push_back({prefix.substr(0, prefix.size() - 1), t, e->GetLineNum(), index});
-  }
+// Children of a plugin element as parameters (see fathom_param): attributes
+// "child.attr", text "child", deeper nesting joined with '.'. An element with no
+// attributes, text or children still yields its key with an empty value, so an
+// empty <constant/> reaches the plugin (as a group with nothing in it).
+void FlattenChildren(const XMLElement* e, const std::string& prefix, int index, std::vector<ParamEntry>* out) {
   std::map<std::string, int> seen;
   for (const XMLElement* c = e->FirstChildElement(); c; c = c->NextSiblingElement()) {
     const int i = seen[c->Name()]++;
-    Flatten(c, prefix + c->Name() + ".", prefix.empty() ? i : index, out);
+    const int idx = prefix.empty() ? i : index;
+    const std::string key = prefix + c->Name();
+    const size_t before = out->size();
+    for (const XMLAttribute* a = c->FirstAttribute(); a; a = a->Next())
+      out->push_back({key + "." + a->Name(), a->Value(), c->GetLineNum(), idx});
+    if (const char* text = c->GetText()) {
+      std::string t(text);
+      if (t.find_first_not_of(" \t\r\n") != std::string::npos) out->push_back({key, t, c->GetLineNum(), idx});
+    }
+    FlattenChildren(c, key + ".", idx, out);
+    if (out->size() == before) out->push_back({key, "", c->GetLineNum(), idx});
   }
 }
 
@@ -179,13 +188,17 @@ PluginSpec ReadPlugin(const Checker& ck, const XMLElement* e, double step) {
     while (in >> tok) p.dofs.push_back(tok);
     if (p.dofs.empty()) ck.Fail(e, "<plugin dofs>: expected DOF names such as 'u v yaw' or 'all', got ''");
   }
-  std::vector<ParamEntry> all;
-  Flatten(e, "", 0, &all);
-  for (ParamEntry& pe : all) {
-    bool reserved = false;
-    for (const std::string& r : kPluginReserved) reserved |= (pe.key == r);
-    if (!reserved) p.params.push_back(std::move(pe));
+  if (const char* text = e->GetText()) {
+    const std::string t(text);
+    if (t.find_first_not_of(" \t\r\n") != std::string::npos)
+      ck.Fail(e, "<plugin> takes no text, got '" + t + "': give parameters as attributes or child elements");
   }
+  for (const XMLAttribute* a = e->FirstAttribute(); a; a = a->Next()) {
+    bool reserved = false;
+    for (const std::string& r : kPluginReserved) reserved |= (r == a->Name());
+    if (!reserved) p.params.push_back({a->Name(), a->Value(), e->GetLineNum(), 0});
+  }
+  FlattenChildren(e, "", 0, &p.params);
   return p;
 }
 
@@ -238,7 +251,7 @@ void ApplyOverride(XMLDocument* doc, const SetOverride& o) {
                          (labels.empty() ? "1" : labels.front()) + "]");
       next = matches.front();
     } else if (sel.find_first_not_of("0123456789") == std::string::npos) {
-      const size_t idx = std::stoul(sel);
+      const size_t idx = sel.size() > 9 ? matches.size() : std::stoul(sel);
       if (idx >= matches.size())
         throw InputError(where + "index " + sel + " out of range: " + std::to_string(matches.size()) + " <" + name +
                          "> element(s)");
@@ -280,9 +293,12 @@ WorldSpec Parse(XMLDocument& doc, const std::string& path, const std::vector<Set
   if (std::string(root->Name()) != "world")
     ck.Fail(root, "expected the root element <world>, got <" + std::string(root->Name()) + ">" +
                       DidYouMean(root->Name(), {"world"}));
+  if (const XMLElement* extra = root->NextSiblingElement())
+    ck.Fail(extra, "<" + std::string(extra->Name()) + "> after </world>: a world file has one <world> element");
   for (const SetOverride& o : overrides) ApplyOverride(&doc, o);
 
   WorldSpec w;
+  std::optional<PluginSpec> water_current;
   w.path = fs::absolute(path).lexically_normal().string();
   w.dir = fs::path(w.path).parent_path().string();
   ck.Attributes(root, {"name", "seed"}, {"name"});
@@ -298,15 +314,38 @@ WorldSpec Parse(XMLDocument& doc, const std::string& path, const std::vector<Set
     w.gravity = ck.Number(e, "gravity", w.gravity, 0.0, 100.0);
   }
   if (const XMLElement* e = root->FirstChildElement("water")) {
-    ck.Attributes(e, {"density"});
+    ck.Attributes(e, {"density", "current"});
     ck.Children(e, {});
     w.water_density = ck.Number(e, "density", w.water_density, 0.0, 1e5, true);
+    if (e->Attribute("current")) {
+      // <water current="vx vy vz"/>: a constant NED current, i.e. one current plugin.
+      const std::array<double, 3> c = ck.Vector3(e, "current");
+      std::ostringstream v;
+      v.precision(17);
+      v << c[0] << " " << c[1] << " " << c[2];
+      PluginSpec ps;
+      ps.line = e->GetLineNum();
+      ps.file = "current";
+      ps.name = "water_current";
+      ps.params.push_back({"velocity", v.str(), e->GetLineNum(), 0});
+      water_current = ps;
+    }
   }
   if (const XMLElement* e = root->FirstChildElement("log")) {
     ck.Attributes(e, {"rate"});
     ck.Children(e, {});
     w.log_rate = ck.Number(e, "rate", w.log_rate, 0.0, 1e6, true);
     ck.CheckRate(e, "rate", w.log_rate, w.step);
+  } else {
+    // Default: 20 Hz, or every step when the physics runs slower than that.
+    if (1.0 / w.step < w.log_rate) w.log_rate = 1.0 / w.step;
+    const double ratio = 1.0 / (w.log_rate * w.step);
+    if (ratio < 1.0 - 1e-9 || std::fabs(ratio - std::round(ratio)) > 1e-6 * ratio) {
+      std::ostringstream m;
+      m << "the default log rate " << w.log_rate << " Hz does not divide the physics rate " << 1.0 / w.step
+        << " Hz: add <log rate=\"...\"/> with a rate that does";
+      ck.Fail(root->FirstChildElement("physics"), m.str());
+    }
   }
 
   std::set<std::string> vehicle_names;
@@ -352,6 +391,10 @@ WorldSpec Parse(XMLDocument& doc, const std::string& path, const std::vector<Set
     w.vehicles.push_back(std::move(vs));
   }
   std::set<std::string> plugin_names;
+  if (water_current) {
+    plugin_names.insert(water_current->name);
+    w.plugins.push_back(*water_current);
+  }
   for (const XMLElement* p = root->FirstChildElement("plugin"); p; p = p->NextSiblingElement("plugin")) {
     PluginSpec ps = ReadPlugin(ck, p, w.step);
     if (!plugin_names.insert(ps.name).second)
@@ -365,12 +408,15 @@ WorldSpec Parse(XMLDocument& doc, const std::string& path, const std::vector<Set
     PluginSpec ps;
     ps.line = d->GetLineNum();
     ps.file = "disturbance";
-    ps.name = "disturbance_" + std::to_string(n_dist++);
+    do ps.name = "disturbance_" + std::to_string(n_dist++);
+    while (plugin_names.count(ps.name));
+    plugin_names.insert(ps.name);
     if (d->Attribute("file") || d->Attribute("rate") || d->Attribute("dofs"))
       ck.Fail(d, "<disturbance>: 'file', 'rate' and 'dofs' belong to <plugin>, not here");
-    Flatten(d, "", 0, &ps.params);
-    for (ParamEntry& pe : ps.params)
-      if (pe.key == "name") ck.Fail(d, "<disturbance>: unknown attribute 'name'");
+    if (d->Attribute("name")) ck.Fail(d, "<disturbance>: unknown attribute 'name'");
+    for (const XMLAttribute* a = d->FirstAttribute(); a; a = a->Next())
+      ps.params.push_back({a->Name(), a->Value(), d->GetLineNum(), 0});
+    FlattenChildren(d, "", 0, &ps.params);
     w.plugins.push_back(std::move(ps));
   }
   return w;
@@ -388,11 +434,7 @@ SetOverride ParseSetOverride(const std::string& arg) {
 WorldSpec LoadWorldString(const std::string& xml, const std::string& path, const std::vector<SetOverride>& overrides) {
   XMLDocument doc;
   if (doc.Parse(xml.c_str(), xml.size()) != tinyxml2::XML_SUCCESS) {
-    std::string err = doc.ErrorStr() ? doc.ErrorStr() : "parse error";
-    // tinyxml2 prefixes "Error=XML_ERROR_... ErrorID=n (0x..) Line number=n: "; keep what follows.
-    const size_t colon = err.find(": ");
-    if (colon != std::string::npos) err = err.substr(colon + 2);
-    throw InputError(path, doc.ErrorLineNum(), "malformed XML: " + err);
+    throw InputError(path, doc.ErrorLineNum(), XmlErrorMessage(doc));
   }
   return Parse(doc, path, overrides);
 }
