@@ -75,6 +75,13 @@ foreach(p IN ITEMS scripted_wrench hydrodynamics restoring current disturbance t
     list(APPEND FATHOM_PLUGINS ${p})
   endif()
 endforeach()
+# Control stack: controllers/<name>/<name>.cc (inner loops, guidance, allocation).
+foreach(p IN ITEMS pid smc_simple smc_improved references static_allocation qp_allocation)
+  if(EXISTS "${CMAKE_SOURCE_DIR}/controllers/${p}/${p}.cc")
+    fathom_add_plugin(${p} controllers/${p}/${p}.cc)
+    list(APPEND FATHOM_PLUGINS ${p})
+  endif()
+endforeach()
 
 # --- The CLI.
 add_executable(fathom

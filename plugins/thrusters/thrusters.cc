@@ -131,6 +131,9 @@ class Thrusters {
                        "bus signal 'thruster_cmd' already has " + std::to_string(host.SignalSize("thruster_cmd")) +
                            " elements but this vehicle has " + std::to_string(n) + " thrusters");
     cmd_ = host.Signal("thruster_cmd", n);
+    // Announce the unit of thruster_cmd (0 rpm, 1 percent, 2 thrust in N, 3 pwm)
+    // so an allocator can refuse a mismatch instead of sending newtons as RPM.
+    host.Signal("thruster_cmd_unit", 1)[0] = static_cast<double>(s.command);
     wrench_ = host.Signal(FATHOM_SIG_WRENCH, 6);
     double* geometry = host.Signal("thruster_geometry", 6 * n);
     double* limits = host.Signal("thruster_limits", 2 * n);
