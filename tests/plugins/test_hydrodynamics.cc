@@ -56,10 +56,11 @@ std::string Vec(const Vector6d& v) {
 // restoring, driven by scripted_wrench segments.
 std::string RovWorld(const std::string& segments, double duration, const std::string& hydro_attrs = "",
                      const std::string& pose = "0 0 5", const std::string& rpy = "0 0 0",
-                     const std::string& extra = "<plugin file=\"restoring\"/>", const std::string& velocity = "") {
+                     const std::string& extra = "<plugin file=\"restoring\"/>", const std::string& velocity = "",
+                     const std::string& model = "bluerov2_heavy") {
   std::ostringstream w;
   w << "<world name=\"hydro\" seed=\"1\">\n<physics step=\"0.001\" duration=\"" << duration << "\"/>\n"
-    << "<vehicle name=\"rov\" model=\"@MODELS@/bluerov2_heavy/bluerov2_heavy.urdf\">\n"
+    << "<vehicle name=\"rov\" model=\"@MODELS@/" << model << "/" << model << ".urdf\">\n"
     << "<pose xyz=\"" << pose << "\" rpy=\"" << rpy << "\"/>\n"
     << velocity << "<plugin file=\"scripted_wrench\">" << segments << "</plugin>\n"
     << "<plugin file=\"hydrodynamics\" " << hydro_attrs << "/>\n"
@@ -219,6 +220,8 @@ struct FidelityCase {
   std::string name;
   std::string hydro_attrs;
   FossenModel model;
+  std::string vehicle = "bluerov2_heavy";
+  std::string restoring = "<plugin file=\"restoring\"/>";
 };
 
 // The fidelity target: the open-loop trajectory of a vehicle under a multi-axis
@@ -242,7 +245,8 @@ void ExpectMatchesReference(const FidelityCase& c, double tolerance) {
     w[5] = 0.25 * s + (t >= 30 && t < 45 ? 0.2 : 0.0);
     return w;
   };
-  auto run = testing::RunWorld(RovWorld(segments, 60, c.hydro_attrs, "1 2 5", "0.1 -0.05 0.3"), 100);
+  auto run = testing::RunWorld(RovWorld(segments, 60, c.hydro_attrs, "1 2 5", "0.1 -0.05 0.3", c.restoring, "", c.vehicle),
+                               100);
   Vector6d eta0, nu0 = Vector6d::Zero();
   eta0 << 1, 2, 5, 0.1, -0.05, 0.3;
   // The reference sees the wrench as a continuous function of time; the engine
@@ -271,6 +275,27 @@ TEST(Hydrodynamics, AddedMassTenTimesRigidMassStaysStableAndMatches) {
   ExpectMatchesReference(
       {"added_mass_10x", "xDotU=\"-115\" yDotV=\"-115\" zDotW=\"-115\" kDotP=\"-2.1\" mDotQ=\"-2.45\" nDotR=\"-2.45\"", f},
       1e-3);
+}
+
+TEST(Hydrodynamics, MedusaMatchesTheFossenReference) {
+  // MEDUSA: added mass comparable to the rigid mass (surge 25 vs 30 kg, heave
+  // 30.8 kg), strong sway damping; deep and made neutrally buoyant for the test
+  // (at its real volume it would rise to the surface, which the reference does
+  // not model), CoB 5 cm above the CoG as in the model.
+  FossenModel f;
+  f.M_RB = math::RigidBodyMass(30, Eigen::Vector3d::Zero(), Eigen::Vector3d(1.35, 5.05, 4.14).asDiagonal());
+  Vector6d ma, dl, dq;
+  ma << 25.0, 2.325, 30.8, 1.3, 2.57, 8.69;
+  dl << -0.2, -55.117, -4.1879, -2.3, -0.35, -4.14;
+  dq << -19.5, -147.9, -40.9649, -1.4, -1.28, -6.23;
+  f.M_A = ma.asDiagonal();
+  f.D_lin = dl.asDiagonal();
+  f.D_quad = math::DiagonalQuadratic(dq);
+  f.W = f.B = 30 * kG;
+  f.r_g = Eigen::Vector3d::Zero();
+  f.r_b = Eigen::Vector3d(0, 0, -0.05);
+  FidelityCase c{"medusa", "", f, "medusa", "<plugin file=\"restoring\" volume=\"0.03\" partial=\"false\"/>"};
+  ExpectMatchesReference(c, 1e-3);
 }
 
 TEST(Hydrodynamics, CoupledAddedMassAndDampingMatch) {

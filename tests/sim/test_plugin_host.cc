@@ -209,6 +209,23 @@ TEST(PluginHost, TwoPluginsCannotTakeTheSameLogColumn) {
   EXPECT_NE(msg.find("log column 'probe_count' is already taken"), std::string::npos) << msg;
 }
 
+TEST(PluginHost, ControllersAndThrustersWithoutAnAllocatorIsAnError) {
+  // tau would never reach the thrusters: refuse instead of running open loop.
+  const std::string msg = Catch([&] {
+    BuildWorld(World("<plugin file=\"test_constant_ctrl\" Z=\"1\"/><plugin file=\"thrusters\"/>"));
+  });
+  EXPECT_NE(msg.find("no allocator"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("world.world:3:"), std::string::npos) << msg;
+}
+
+TEST(PluginHost, PluginsLearnTheirPeriodAtConfigure) {
+  auto b = BuildWorld(World("<plugin file=\"test_probe\" rate=\"50\" name=\"slow\"/>"
+                            "<plugin file=\"test_probe\" name=\"fast\" column=\"fast_count\"/>"));
+  b.sim->Run();
+  EXPECT_EQ(b.sim->metrics().at("rov").at("slow").at("period"), 0.02);
+  EXPECT_EQ(b.sim->metrics().at("rov").at("fast").at("period"), 0.001);
+}
+
 TEST(PluginHost, TwoWorldsInOneProcessDoNotInterfere) {
   const std::string w =
       World("<plugin file=\"scripted_wrench\"><sine amplitude=\"3 1 0 0 0 0.2\" frequency=\"0.5\"/></plugin>");

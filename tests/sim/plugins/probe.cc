@@ -32,6 +32,7 @@ class Probe {
     double* M = host.Signal(FATHOM_SIG_ADDED_MASS, 36);
     for (int i = 0; i < 3; ++i) M[7 * i] += ma;
     seed_ = static_cast<double>(host.seed() % 1000000);
+    period_ = host.period();
   }
   void Step(const fathom::StepInfo& info) {
     if (fail_at_ >= 0 && info.t >= fail_at_) throw std::runtime_error("failing on purpose");
@@ -41,12 +42,13 @@ class Probe {
   void Finish(fathom::Host& host) {
     host.Metric("steps", count_);
     host.Metric("seed_mod", seed_);
+    host.Metric("period", period_);
   }
 
  private:
   double wrench_[6] = {};
   double* out_ = nullptr;
-  double count_ = 0, link_x_ = 0, fail_at_ = -1, seed_ = 0;
+  double count_ = 0, link_x_ = 0, fail_at_ = -1, seed_ = 0, period_ = 0;
 };
 }  // namespace
 
