@@ -31,8 +31,15 @@ if [ ${#missing[@]} -gt 0 ]; then
 fi
 
 jobs=$(nproc 2>/dev/null || echo 2)
-cmake -S . -B build -DCMAKE_BUILD_TYPE=Release "$@" >/dev/null
-cmake --build build -j "$jobs" 2>&1 | grep -E "error|warning|Error" >&2 || true
-# The build must have succeeded: grep above only filters the noise.
-cmake --build build -j "$jobs" >/dev/null
+mkdir -p build
+if ! cmake -S . -B build -DCMAKE_BUILD_TYPE=Release "$@" >build/setup-configure.log 2>&1; then
+  cat build/setup-configure.log >&2
+  exit 1
+fi
+echo "[setup] building (log: build/setup-build.log)" >&2
+if ! cmake --build build -j "$jobs" >build/setup-build.log 2>&1; then
+  grep -E -A3 "error|Error" build/setup-build.log | head -60 >&2
+  echo "[setup] build failed: see build/setup-build.log" >&2
+  exit 1
+fi
 echo "[setup] built build/bin/fathom" >&2
