@@ -17,6 +17,7 @@
 #include <fathom/plugin.h>
 #include <fathom/signals.h>
 
+#include <algorithm>
 #include <array>
 #include <charconv>
 #include <cmath>
@@ -73,6 +74,31 @@ inline ParamSpec RequiredParam(std::string name, std::string type, std::string u
   ParamSpec s = Param(std::move(name), std::move(type), "", std::move(unit), std::move(help), size);
   s.required = true;
   return s;
+}
+
+// " (did you mean 'x'?)" for a near miss among `choices` (edit distance), else
+// " (expected one of 'a', 'b', ...)": for plugins' own error messages.
+inline std::string DidYouMean(const std::string& word, const std::vector<std::string>& choices) {
+  std::string best;
+  size_t best_d = word.size() + 1;
+  for (const std::string& c : choices) {
+    std::vector<size_t> prev(c.size() + 1), cur(c.size() + 1);
+    for (size_t j = 0; j <= c.size(); ++j) prev[j] = j;
+    for (size_t i = 1; i <= word.size(); ++i) {
+      cur[0] = i;
+      for (size_t j = 1; j <= c.size(); ++j)
+        cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (word[i - 1] == c[j - 1] ? 0 : 1)});
+      std::swap(prev, cur);
+    }
+    if (prev[c.size()] < best_d) {
+      best_d = prev[c.size()];
+      best = c;
+    }
+  }
+  if (!best.empty() && best_d <= std::max<size_t>(2, word.size() / 3)) return " (did you mean '" + best + "'?)";
+  std::string list;
+  for (size_t i = 0; i < choices.size(); ++i) list += (i ? ", '" : "'") + choices[i] + "'";
+  return choices.empty() ? "" : " (expected one of " + list + ")";
 }
 
 inline std::string FormatDouble(double v) {

@@ -18,26 +18,6 @@ using fathom::current::kInf;
 
 const std::vector<std::string> kVariables = {"speed", "direction", "elevation"};
 
-// " (did you mean 'x'?)" for a near miss among `choices`, else the list.
-std::string Suggest(const std::string& word, const std::vector<std::string>& choices) {
-  std::string best;
-  size_t best_d = word.size() + 1;
-  for (const std::string& c : choices) {
-    std::vector<size_t> prev(c.size() + 1), cur(c.size() + 1);
-    for (size_t j = 0; j <= c.size(); ++j) prev[j] = j;
-    for (size_t i = 1; i <= word.size(); ++i) {
-      cur[0] = i;
-      for (size_t j = 1; j <= c.size(); ++j)
-        cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (word[i - 1] == c[j - 1] ? 0 : 1)});
-      std::swap(prev, cur);
-    }
-    if (prev[c.size()] < best_d) best_d = prev[c.size()], best = c;
-  }
-  if (!best.empty() && best_d <= std::max<size_t>(2, word.size() / 3)) return " (did you mean '" + best + "'?)";
-  std::string list;
-  for (size_t i = 0; i < choices.size(); ++i) list += (i ? ", '" : "'") + choices[i] + "'";
-  return " (expected one of " + list + ")";
-}
 
 class Current {
  public:
@@ -95,7 +75,7 @@ class Current {
         if (!g.Has(k)) fail(k, std::string("missing required '") + k + "'");
       const std::string var = g.String("variable");
       const auto it = std::find(kVariables.begin(), kVariables.end(), var);
-      if (it == kVariables.end()) fail("variable", "unknown variable '" + var + "'" + Suggest(var, kVariables));
+      if (it == kVariables.end()) fail("variable", "unknown variable '" + var + "'" + fathom::DidYouMean(var, kVariables));
       const int i = static_cast<int>(it - kVariables.begin());
       CurrentConfig::Process& p = c.process[i];
       if (p.enabled) fail("variable", "a second process for '" + var + "': one <gauss_markov> per variable");

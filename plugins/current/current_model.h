@@ -80,37 +80,15 @@
 #include <vector>
 
 #include <Eigen/Core>
+#include <fathom/math/fossen.h>
+#include <fathom/math/random.h>
 
 namespace fathom::current {
 
+using math::Gaussian;
+
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-// Standard normal numbers, bit-reproducible: mt19937_64 + Box-Muller.
-class Gaussian {
- public:
-  explicit Gaussian(uint64_t seed = 0) { Seed(seed); }
-  void Seed(uint64_t seed) {
-    engine_.seed(seed);
-    has_spare_ = false;
-  }
-  double operator()() {
-    if (has_spare_) {
-      has_spare_ = false;
-      return spare_;
-    }
-    const double u1 = (static_cast<double>(engine_() >> 11) + 1.0) * 0x1.0p-53;  // (0, 1]
-    const double u2 = static_cast<double>(engine_() >> 11) * 0x1.0p-53;          // [0, 1)
-    const double r = std::sqrt(-2.0 * std::log(u1));
-    spare_ = r * std::sin(2.0 * M_PI * u2);
-    has_spare_ = true;
-    return r * std::cos(2.0 * M_PI * u2);
-  }
-
- private:
-  std::mt19937_64 engine_;
-  double spare_ = 0.0;
-  bool has_spare_ = false;
-};
 
 // First-order Gauss-Markov process around `mean`, exactly discretised, clamped.
 class GaussMarkov {
@@ -176,21 +154,10 @@ inline Eigen::Vector3d NedFromSpherical(double speed, double direction, double e
                                  std::cos(elevation) * std::sin(direction), std::sin(elevation));
 }
 
-// Body FRD -> NED, R = Rz(yaw) Ry(pitch) Rx(roll) (Fossen 2011 eq. 2.18).
-inline Eigen::Matrix3d RotationNedFrd(double roll, double pitch, double yaw) {
-  const double cf = std::cos(roll), sf = std::sin(roll);
-  const double ct = std::cos(pitch), st = std::sin(pitch);
-  const double cp = std::cos(yaw), sp = std::sin(yaw);
-  Eigen::Matrix3d r;
-  r << cp * ct, -sp * cf + cp * st * sf, sp * sf + cp * cf * st,
-       sp * ct, cp * cf + sf * st * sp, -cp * sf + st * sp * cf,
-       -st, ct * sf, ct * cf;
-  return r;
-}
 
 // v_c in body FRD: R^T v_c_NED.
 inline Eigen::Vector3d BodyFromNed(double roll, double pitch, double yaw, const Eigen::Vector3d& v_ned) {
-  return RotationNedFrd(roll, pitch, yaw).transpose() * v_ned;
+  return math::Rzyx(roll, pitch, yaw).transpose() * v_ned;
 }
 
 struct CurrentConfig {

@@ -16,26 +16,6 @@ using fathom::ParamError;
 using fathom::disturbance::Disturbance;
 using fathom::disturbance::Vector6d;
 
-// " (did you mean 'x'?)" for a near miss among `choices`, else the list.
-std::string Suggest(const std::string& word, const std::vector<std::string>& choices) {
-  std::string best;
-  size_t best_d = word.size() + 1;
-  for (const std::string& c : choices) {
-    std::vector<size_t> prev(c.size() + 1), cur(c.size() + 1);
-    for (size_t j = 0; j <= c.size(); ++j) prev[j] = j;
-    for (size_t i = 1; i <= word.size(); ++i) {
-      cur[0] = i;
-      for (size_t j = 1; j <= c.size(); ++j)
-        cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (word[i - 1] == c[j - 1] ? 0 : 1)});
-      std::swap(prev, cur);
-    }
-    if (prev[c.size()] < best_d) best_d = prev[c.size()], best = c;
-  }
-  if (!best.empty() && best_d <= std::max<size_t>(2, word.size() / 3)) return " (did you mean '" + best + "'?)";
-  std::string list;
-  for (size_t i = 0; i < choices.size(); ++i) list += (i ? ", '" : "'") + choices[i] + "'";
-  return " (expected one of " + list + ")";
-}
 
 std::string Join(const std::vector<std::string>& names) {
   std::string s;
@@ -87,13 +67,13 @@ class DisturbancePlugin {
       vehicle = names.front();
     } else if (std::find(names.begin(), names.end(), vehicle) == names.end()) {
       throw ParamError("vehicle", params.Line("vehicle"),
-                       "no vehicle named '" + vehicle + "' in this world" + Suggest(vehicle, names));
+                       "no vehicle named '" + vehicle + "' in this world" + fathom::DidYouMean(vehicle, names));
     }
 
     const std::string frame = params.String("frame", "body");
     if (frame != "body" && frame != "world")
       throw ParamError("frame", params.Line("frame"),
-                       "expected 'body' or 'world', got '" + frame + "'" + Suggest(frame, {"body", "world"}));
+                       "expected 'body' or 'world', got '" + frame + "'" + fathom::DidYouMean(frame, {"body", "world"}));
     d.frame = frame == "world" ? Disturbance::Frame::kWorld : Disturbance::Frame::kBody;
 
     d.from = params.Double("from", 0.0);

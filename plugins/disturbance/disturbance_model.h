@@ -51,6 +51,7 @@
 #include <limits>
 
 #include <Eigen/Core>
+#include <fathom/math/fossen.h>
 
 namespace fathom::disturbance {
 
@@ -80,21 +81,10 @@ inline Vector6d Evaluate(const Disturbance& d, double t, double tol = 0.0) {
   return d.offset + s * d.amplitude;
 }
 
-// Body FRD -> NED, R = Rz(yaw) Ry(pitch) Rx(roll) (Fossen 2011 eq. 2.18).
-inline Eigen::Matrix3d RotationNedFrd(double roll, double pitch, double yaw) {
-  const double cf = std::cos(roll), sf = std::sin(roll);
-  const double ct = std::cos(pitch), st = std::sin(pitch);
-  const double cp = std::cos(yaw), sp = std::sin(yaw);
-  Eigen::Matrix3d r;
-  r << cp * ct, -sp * cf + cp * st * sf, sp * sf + cp * cf * st,
-       sp * ct, cp * cf + sf * st * sp, -cp * sf + st * sp * cf,
-       -st, ct * sf, ct * cf;
-  return r;
-}
 
 // A wrench given in NED axes (force at and moment about the body origin) in body FRD axes.
 inline Vector6d BodyFromWorld(const Vector6d& w_ned, double roll, double pitch, double yaw) {
-  const Eigen::Matrix3d Rt = RotationNedFrd(roll, pitch, yaw).transpose();
+  const Eigen::Matrix3d Rt = math::Rzyx(roll, pitch, yaw).transpose();
   Vector6d w;
   w.head<3>() = Rt * w_ned.head<3>();
   w.tail<3>() = Rt * w_ned.tail<3>();

@@ -46,7 +46,7 @@ class StateSensor {
       config.mode = SensorConfig::Mode::kDeadReckoning;
     } else if (mode != "noise") {
       throw ParamError("mode", params.Line("mode"),
-                       "expected 'noise' or 'dead_reckoning', got '" + mode + "'" + Suggest(mode, {"noise", "dead_reckoning"}));
+                       "expected 'noise' or 'dead_reckoning', got '" + mode + "'" + fathom::DidYouMean(mode, {"noise", "dead_reckoning"}));
     }
     const bool dr = config.mode == SensorConfig::Mode::kDeadReckoning;
     if (!dr)
@@ -150,23 +150,7 @@ class StateSensor {
     params.Check(v >= 0.0, key, "a value >= 0");
     return v;
   }
-  // " (did you mean 'x'?)" for a near miss among `choices`, else "".
-  static std::string Suggest(const std::string& word, const std::vector<std::string>& choices) {
-    std::string best;
-    size_t best_d = word.size();
-    for (const std::string& c : choices) {
-      std::vector<size_t> prev(c.size() + 1), cur(c.size() + 1);
-      for (size_t j = 0; j <= c.size(); ++j) prev[j] = j;
-      for (size_t i = 1; i <= word.size(); ++i) {
-        cur[0] = i;
-        for (size_t j = 1; j <= c.size(); ++j)
-          cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (word[i - 1] == c[j - 1] ? 0 : 1)});
-        std::swap(prev, cur);
-      }
-      if (prev[c.size()] < best_d) best_d = prev[c.size()], best = c;
-    }
-    return !best.empty() && best_d <= std::max<size_t>(2, word.size() / 3) ? " (did you mean '" + best + "'?)" : "";
-  }
+
 
   fathom::sensor::StateSensorModel model_;
   std::array<double, kNumChannels> sigma_{};

@@ -76,8 +76,12 @@
 #include <random>
 
 #include <Eigen/Core>
+#include <fathom/math/fossen.h>
+#include <fathom/math/random.h>
 
 namespace fathom::sensor {
+
+using math::Gaussian;
 
 constexpr int kNumChannels = 12;
 inline const char* const kChannelNames[kNumChannels] = {"x", "y",     "z", "roll", "pitch", "yaw",
@@ -94,34 +98,6 @@ inline double WrapToPi(double a) {
 // sigma of a Simulink Band-Limited White Noise block of power P at sample time Ts.
 inline double SigmaFromPower(double power, double sample_time) { return std::sqrt(power / sample_time); }
 
-// Standard normal numbers, bit-reproducible: mt19937_64 + Box-Muller.
-class Gaussian {
- public:
-  explicit Gaussian(uint64_t seed = 0) { Seed(seed); }
-  void Seed(uint64_t seed) {
-    engine_.seed(seed);
-    has_spare_ = false;
-  }
-  double operator()() {
-    if (has_spare_) {
-      has_spare_ = false;
-      return spare_;
-    }
-    // 53-bit uniforms: u1 in (0, 1] (log finite), u2 in [0, 1).
-    const double u1 = (static_cast<double>(engine_() >> 11) + 1.0) * 0x1.0p-53;
-    const double u2 = static_cast<double>(engine_() >> 11) * 0x1.0p-53;
-    const double r = std::sqrt(-2.0 * std::log(u1));
-    const double a = 2.0 * M_PI * u2;
-    spare_ = r * std::sin(a);
-    has_spare_ = true;
-    return r * std::cos(a);
-  }
-
- private:
-  std::mt19937_64 engine_;
-  double spare_ = 0.0;
-  bool has_spare_ = false;
-};
 
 struct SensorConfig {
   enum class Mode { kNoise, kDeadReckoning };
@@ -131,17 +107,6 @@ struct SensorConfig {
   bool depth_from_pressure = false;  // dead reckoning: z = true z + noise instead of integrated
 };
 
-// Body FRD -> NED, R = Rz(yaw) Ry(pitch) Rx(roll) (Fossen 2011 eq. 2.18).
-inline Eigen::Matrix3d RotationNedFrd(double roll, double pitch, double yaw) {
-  const double cf = std::cos(roll), sf = std::sin(roll);
-  const double ct = std::cos(pitch), st = std::sin(pitch);
-  const double cp = std::cos(yaw), sp = std::sin(yaw);
-  Eigen::Matrix3d r;
-  r << cp * ct, -sp * cf + cp * st * sf, sp * sf + cp * cf * st,
-       sp * ct, cp * cf + sf * st * sp, -cp * sf + st * sp * cf,
-       -st, ct * sf, ct * cf;
-  return r;
-}
 
 class StateSensorModel {
  public:
@@ -174,7 +139,7 @@ class StateSensorModel {
       p_hat_ = Eigen::Vector3d(truth[kX], truth[kY], truth[kZ]);
       have_fix_ = true;
     } else {
-      p_hat_ += dt * (RotationNedFrd(out[kRoll], out[kPitch], out[kYaw]) * v_m);
+      p_hat_ += dt * (math::Rzyx(out[kRoll], out[kPitch], out[kYaw]) * v_m);
     }
     out[kX] = p_hat_.x();
     out[kY] = p_hat_.y();

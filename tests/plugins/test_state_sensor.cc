@@ -185,7 +185,7 @@ TEST(StateSensorModel, DeadReckoningIsExactWithoutNoise) {
   const double truth[12] = {1, -2, 3, 0.2, -0.1, 2.5, 0.4, -0.3, 0.1, 0, 0, 0};
   const Eigen::Vector3d v(0.4, -0.3, 0.1);
   const Eigen::Vector3d p0(1, -2, 3);
-  const Eigen::Vector3d step = sensor::RotationNedFrd(0.2, -0.1, 2.5) * v * 0.05;
+  const Eigen::Vector3d step = math::Rzyx(0.2, -0.1, 2.5) * v * 0.05;
   double out[12];
   for (int k = 0; k <= 400; ++k) {
     m.Measure(truth, 0.05, out);
@@ -225,7 +225,7 @@ TEST(StateSensorModel, DeadReckoningErrorIsARandomWalk) {
     double out[12];
     for (int k = 0; k <= n_steps; ++k) {
       m.Measure(truth, dt, out);
-      const Eigen::Vector3d p_true = static_cast<double>(k) * dt * sensor::RotationNedFrd(0, 0, 0.4) *
+      const Eigen::Vector3d p_true = static_cast<double>(k) * dt * math::Rzyx(0, 0, 0.4) *
                                      Eigen::Vector3d(0.3, 0, 0);
       const double ex = out[0] - p_true.x(), ey = out[1] - p_true.y();
       if (k == n_steps / 4) sq_half += ex * ex + ey * ey;
