@@ -73,7 +73,16 @@ struct Built {
 inline Built BuildWorld(const std::string& xml, const std::vector<SetOverride>& sets = {}) {
   Built b;
   b.loader = std::make_unique<PluginLoader>(TestSearchPath());
-  b.sim = std::make_unique<Simulation>(LoadWorldFile(WriteWorld(xml), sets), b.loader.get());
+  const std::string path = WriteWorld(xml);
+  const std::string dir = std::filesystem::path(path).parent_path().string();
+  try {
+    b.sim = std::make_unique<Simulation>(LoadWorldFile(path, sets), b.loader.get());
+  } catch (...) {
+    std::filesystem::remove_all(dir);
+    throw;
+  }
+  // Everything the world file names has been read by now; leave no folder behind.
+  std::filesystem::remove_all(dir);
   return b;
 }
 
