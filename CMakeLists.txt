@@ -76,7 +76,7 @@ foreach(p IN ITEMS scripted_wrench hydrodynamics restoring current disturbance t
   endif()
 endforeach()
 # Control stack: controllers/<name>/<name>.cc (inner loops, guidance, allocation).
-foreach(p IN ITEMS pid smc_simple smc_improved references static_allocation qp_allocation)
+foreach(p IN ITEMS pid smc_simple smc_improved references static_allocation qp_allocation los aguiar romulo)
   if(EXISTS "${CMAKE_SOURCE_DIR}/controllers/${p}/${p}.cc")
     fathom_add_plugin(${p} controllers/${p}/${p}.cc)
     list(APPEND FATHOM_PLUGINS ${p})
@@ -88,7 +88,10 @@ add_executable(fathom
   app/args.cc
   app/main.cc
   app/plugins_command.cc
-  app/run_command.cc)
+  app/render_command.cc
+  app/run_command.cc
+  app/run_common.cc
+  app/vehicle_command.cc)
 target_link_libraries(fathom PRIVATE fathom_sim nlohmann_json::nlohmann_json)
 target_compile_definitions(fathom PRIVATE FATHOM_VERSION="${PROJECT_VERSION}")
 target_compile_options(fathom PRIVATE -Wall -Wextra)
@@ -113,6 +116,8 @@ if(FATHOM_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
-if(FATHOM_BUILD_BENCH AND EXISTS "${CMAKE_SOURCE_DIR}/bench/CMakeLists.txt")
+# Headless rendering: the fathom_render library (the fathom CLI links it), its tests.
+add_subdirectory(render)
+if(FATHOM_BUILD_BENCH)
   add_subdirectory(bench)
 endif()

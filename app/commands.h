@@ -8,6 +8,7 @@
 namespace fathom {
 
 int RunCommand(const std::vector<std::string>& args);
+int RenderCommand(const std::vector<std::string>& args);
 int PluginsCommand(const std::vector<std::string>& args);
 
 }  // namespace fathom

@@ -5,6 +5,7 @@
 
 #include "app/commands.h"
 #include "app/exit_codes.h"
+#include "app/vehicle_command.h"
 #include "sim/error.h"
 #include "sim/suggest.h"
 
@@ -18,7 +19,9 @@ const char* kUsage =
     "usage: fathom COMMAND [args]\n\n"
     "commands:\n"
     "  run WORLD [options]   run a world headless, write logs and summary.json (fathom run --help)\n"
+    "  render WORLD [opts]   run it and write PNG frames (and an mp4), no GPU needed (fathom render --help)\n"
     "  plugins [NAME]        list the plugins on the search path with their parameters\n"
+    "  vehicle MODEL         print a model's mass, thrusters, configuration matrix T and thrust limits\n"
     "  version               print the version\n\n"
     "exit codes: 0 ok, 2 bad input, 3 the simulation diverged, 4 a plugin failed while running, 1 internal error\n";
 
@@ -34,13 +37,15 @@ int main(int argc, char** argv) {
   args.erase(args.begin());
   try {
     if (cmd == "run") return fathom::RunCommand(args);
+    if (cmd == "render") return fathom::RenderCommand(args);
+    if (cmd == "vehicle") return fathom::VehicleCommand(args);
     if (cmd == "plugins") return fathom::PluginsCommand(args);
     if (cmd == "version" || cmd == "--version") {
       std::cout << "fathom " << FATHOM_VERSION << "\n";
       return fathom::kExitOk;
     }
     std::cerr << "fathom: unknown command '" << cmd << "'"
-              << fathom::DidYouMean(cmd, {"run", "plugins", "version", "help"}) << "\n"
+              << fathom::DidYouMean(cmd, {"run", "render", "plugins", "vehicle", "version", "help"}) << "\n"
               << kUsage;
     return fathom::kExitBadInput;
   } catch (const fathom::InputError& e) {

@@ -15,6 +15,8 @@ packages=(
   nlohmann-json3-dev     # summary.json
   libgtest-dev libgmock-dev
   libbenchmark-dev
+  libosmesa6-dev libgl-dev libpng-dev   # headless rendering (software OpenGL)
+  libstb-dev fonts-dejavu-core          # overlay text
 )
 
 missing=()

@@ -563,6 +563,7 @@ const double* Simulation::signal(int i, const std::string& name) const {
   const int n = bus.Size(name);
   return n < 0 ? nullptr : bus.Get(name, n);
 }
+int Simulation::signal_size(int i, const std::string& name) const { return vehicles_[i]->bus.Size(name); }
 std::vector<std::string> Simulation::log_columns(int i) const {
   std::vector<std::string> out;
   for (const auto& c : vehicles_[i]->columns) out.push_back(c.name);

@@ -56,6 +56,8 @@ class Simulation {
   const double* state(int i) const;
   // Bus signal of vehicle i, nullptr if absent.
   const double* signal(int i, const std::string& name) const;
+  // Number of elements of that signal, -1 if absent.
+  int signal_size(int i, const std::string& name) const;
   // Log column names of vehicle i.
   std::vector<std::string> log_columns(int i) const;
   // Metrics plugins reported at the end of the run: vehicle -> plugin -> name -> value.

@@ -202,6 +202,51 @@ PluginSpec ReadPlugin(const Checker& ck, const XMLElement* e, double step) {
   return p;
 }
 
+// <render seabed="20" visibility="20"><camera name="..." type="..." .../></render>
+void ReadRender(const Checker& ck, const XMLElement* e, WorldSpec* w) {
+  RenderSpec& r = w->render;
+  r.line = e->GetLineNum();
+  ck.Attributes(e, {"seabed", "visibility"});
+  ck.Children(e, {"camera"});
+  r.seabed = ck.Number(e, "seabed", -1.0, 0.0, 1e5, true);
+  r.visibility = ck.Number(e, "visibility", r.visibility, 0.0, 1e5, true);
+  const std::vector<std::string> types = {"chase", "top", "orbit", "fixed"};
+  std::vector<std::string> vehicles;
+  for (const VehicleSpec& v : w->vehicles) vehicles.push_back(v.name);
+  std::set<std::string> names;
+  for (const XMLElement* c = e->FirstChildElement("camera"); c; c = c->NextSiblingElement("camera")) {
+    RenderCameraSpec cam;
+    cam.line = c->GetLineNum();
+    ck.Attributes(c, {"name", "type", "vehicle", "xyz", "look_at", "fov", "distance"}, {"name", "type"});
+    ck.Children(c, {});
+    cam.name = ck.Name(c, "name");
+    if (!names.insert(cam.name).second) ck.Fail(c, "a camera named '" + cam.name + "' exists already");
+    cam.type = c->Attribute("type");
+    bool known = false;
+    for (const std::string& t : types) known |= t == cam.type;
+    if (!known)
+      ck.Fail(c, "<camera type>: unknown camera type '" + cam.type + "'" + DidYouMean(cam.type, types));
+    const bool fixed = cam.type == "fixed";
+    if (fixed && (!c->Attribute("xyz") || !c->Attribute("look_at")))
+      ck.Fail(c, "<camera type=\"fixed\">: needs xyz=\"x y z\" and look_at=\"x y z\" (NED, m)");
+    if (!fixed && (c->Attribute("xyz") || c->Attribute("look_at")))
+      ck.Fail(c, "<camera>: xyz and look_at are for type=\"fixed\" cameras");
+    if (fixed && c->Attribute("distance")) ck.Fail(c, "<camera>: distance is for chase and orbit cameras");
+    cam.xyz = ck.Vector3(c, "xyz");
+    cam.look_at = ck.Vector3(c, "look_at");
+    if (fixed && cam.xyz == cam.look_at) ck.Fail(c, "<camera>: xyz and look_at are the same point");
+    cam.fov = ck.Number(c, "fov", cam.fov, 0.0, 170.0, true);
+    cam.distance = ck.Number(c, "distance", 0.0, 0.0, 1e4, true);
+    if (const char* v = c->Attribute("vehicle")) {
+      cam.vehicle = v;
+      bool found = false;
+      for (const std::string& n : vehicles) found |= n == cam.vehicle;
+      if (!found) ck.Fail(c, "<camera vehicle>: no vehicle named '" + cam.vehicle + "'" + DidYouMean(cam.vehicle, vehicles));
+    }
+    r.cameras.push_back(std::move(cam));
+  }
+}
+
 // --- --set overrides on the DOM, before validation.
 
 std::vector<std::pair<std::string, std::string>> SplitPath(const std::string& path) {
@@ -304,7 +349,8 @@ WorldSpec Parse(XMLDocument& doc, const std::string& path, const std::vector<Set
   ck.Attributes(root, {"name", "seed"}, {"name"});
   w.name = ck.Name(root, "name");
   w.seed = ck.Unsigned(root, "seed", 0);
-  ck.Children(root, {"physics", "water", "log", "vehicle", "plugin", "disturbance"}, {"physics", "water", "log"});
+  ck.Children(root, {"physics", "water", "log", "vehicle", "plugin", "disturbance", "render"},
+              {"physics", "water", "log", "render"});
 
   if (const XMLElement* e = root->FirstChildElement("physics")) {
     ck.Attributes(e, {"step", "duration", "gravity"});
@@ -419,6 +465,7 @@ WorldSpec Parse(XMLDocument& doc, const std::string& path, const std::vector<Set
     FlattenChildren(d, "", 0, &ps.params);
     w.plugins.push_back(std::move(ps));
   }
+  if (const XMLElement* e = root->FirstChildElement("render")) ReadRender(ck, e, &w);
   return w;
 }
 

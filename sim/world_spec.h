@@ -39,6 +39,26 @@ struct VehicleSpec {
   int line = 0;
 };
 
+// <render>: how `fathom render` shows the world (docs/rendering.md). Not used
+// by the simulation itself.
+struct RenderCameraSpec {
+  std::string name;
+  std::string type;      // "chase", "top", "orbit" or "fixed"
+  std::string vehicle;   // the vehicle followed; "" = the first
+  std::array<double, 3> xyz{};      // fixed: eye, NED m
+  std::array<double, 3> look_at{};  // fixed: target, NED m
+  double fov = 60.0;     // vertical field of view, degrees
+  double distance = 0.0; // chase, orbit: m from the vehicle; 0 = from the vehicle's size
+  int line = 0;
+};
+
+struct RenderSpec {
+  double seabed = -1.0;       // depth of the seabed, m (NED z); < 0 = not given
+  double visibility = 20.0;   // m
+  std::vector<RenderCameraSpec> cameras;
+  int line = 0;               // 0 = no <render> element
+};
+
 struct WorldSpec {
   std::string name;
   std::string path;   // absolute path of the world file
@@ -51,6 +71,7 @@ struct WorldSpec {
   double log_rate = 20.0;  // Hz
   std::vector<VehicleSpec> vehicles;
   std::vector<PluginSpec> plugins;  // world-level
+  RenderSpec render;
 };
 
 }  // namespace fathom

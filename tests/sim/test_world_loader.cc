@@ -321,7 +321,7 @@ TEST_F(WorldLoader, UnknownElementWithDidYouMean) {
   <terrain/>
 </world>)"),
                   At(3) + "unknown element <terrain> in <world> (expected one of 'physics', 'water', 'log', "
-                          "'vehicle', 'plugin' or 'disturbance')");
+                          "'vehicle', 'plugin', 'disturbance' or 'render')");
   // Leaf elements take no children.
   EXPECT_CONTAINS(Error(R"(<world name="w">
   <physics>

@@ -1,0 +1,191 @@
+#include "app/run_common.h"
+
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+#include "app/exit_codes.h"
+#include "sim/error.h"
+#include "sim/world_loader.h"
+
+#ifndef FATHOM_VERSION
+#define FATHOM_VERSION "0.0.0"
+#endif
+
+namespace fathom {
+namespace {
+
+namespace fs = std::filesystem;
+
+const char* kStateNames[12] = {"x", "y", "z", "roll", "pitch", "yaw", "u", "v", "w", "p", "q", "r"};
+
+void WriteSummary(const std::string& dir, const Simulation& sim, const RunStats& stats, const std::string& status,
+                  const std::string& message) {
+  nlohmann::ordered_json j;
+  const WorldSpec& w = sim.spec();
+  j["fathom_version"] = FATHOM_VERSION;
+  j["status"] = status;
+  if (!message.empty()) j["message"] = message;
+  j["world_file"] = w.path;
+  j["world"] = w.name;
+  j["seed"] = w.seed;
+  j["physics_step"] = w.step;
+  j["simulated_seconds"] = stats.sim_time;
+  j["wall_seconds"] = stats.wall_time;
+  j["physics_steps"] = stats.steps;
+  j["real_time_factor"] = stats.wall_time > 0 ? stats.sim_time / stats.wall_time : 0.0;
+  j["steps_per_second"] = stats.wall_time > 0 ? static_cast<double>(stats.steps) / stats.wall_time : 0.0;
+  nlohmann::ordered_json vehicles = nlohmann::ordered_json::object();
+  for (int i = 0; i < sim.num_vehicles(); ++i) {
+    nlohmann::ordered_json v;
+    v["log"] = sim.vehicle_name(i) + ".csv";
+    nlohmann::ordered_json fin;
+    for (int k = 0; k < 12; ++k) {
+      const double x = sim.state(i)[k];
+      fin[kStateNames[k]] = std::isfinite(x) ? nlohmann::ordered_json(x) : nlohmann::ordered_json(nullptr);
+    }
+    v["final_state"] = fin;
+    nlohmann::ordered_json metrics = nlohmann::ordered_json::object();
+    auto it = sim.metrics().find(sim.vehicle_name(i));
+    if (it != sim.metrics().end())
+      for (const auto& [plugin, values] : it->second)
+        for (const auto& [name, value] : values)
+          metrics[plugin][name] = std::isfinite(value) ? nlohmann::ordered_json(value) : nlohmann::ordered_json(nullptr);
+    v["metrics"] = metrics;
+    vehicles[sim.vehicle_name(i)] = v;
+  }
+  j["vehicles"] = vehicles;
+  auto wit = sim.metrics().find("world");
+  if (wit != sim.metrics().end()) j["world_metrics"] = wit->second;
+  // Write beside, then rename: a crash never leaves half a summary.
+  const fs::path tmp = fs::path(dir) / "summary.json.tmp";
+  {
+    std::ofstream out(tmp);
+    out << j.dump(2) << "\n";
+    if (!out) throw std::runtime_error("cannot write " + tmp.string());
+  }
+  fs::rename(tmp, fs::path(dir) / "summary.json");
+}
+
+}  // namespace
+
+const std::vector<OptionSpec>& RunOptionSpecs() {
+  static const std::vector<OptionSpec> kOptions = {
+      {"out", true, false, "run directory (default runs/<world-name>/)"},
+      {"duration", true, false, "simulated seconds, overrides <physics duration>"},
+      {"seed", true, false, "world seed, overrides <world seed>"},
+      {"set", true, true, "override a world-file value: path=value (repeatable)"},
+      {"quiet", false, false, "no progress line"},
+      {"force", false, false, "replace an existing run directory"},
+  };
+  return kOptions;
+}
+
+RunSetup PrepareRun(const ParsedArgs& a, const std::string& command) {
+  if (a.positionals.size() != 1)
+    throw InputError(a.positionals.empty() ? "fathom " + command + ": missing the world file (usage: fathom " +
+                                                 command + " WORLD [options])"
+                                           : "fathom " + command + ": expected one world file, got " +
+                                                 std::to_string(a.positionals.size()) + " arguments");
+  std::vector<SetOverride> sets;
+  if (a.Has("set"))
+    for (const std::string& s : a.values.at("set")) sets.push_back(ParseSetOverride(s));
+  RunSetup r;
+  r.spec = LoadWorldFile(a.positionals[0], sets);
+  if (a.Has("duration")) r.spec.duration = ParsePositiveSeconds("duration", a.Get("duration"));
+  if (a.Has("seed")) r.spec.seed = ParseSeed(a.Get("seed"));
+  r.dir = a.Has("out") ? fs::path(a.Get("out")) : fs::path("runs") / r.spec.name;
+  r.force = a.Has("force");
+  r.quiet = a.Has("quiet");
+  return r;
+}
+
+void PrepareRunDirectory(const fs::path& dir, bool force) {
+  std::error_code ec;
+  if (fs::exists(dir)) {
+    if (!fs::is_directory(dir)) throw InputError(dir.string() + ": exists and is not a directory");
+    const bool empty = fs::is_empty(dir);
+    if (!empty && !force)
+      throw InputError("run directory " + dir.string() +
+                       " exists already: pass --force to replace it, or --out to write elsewhere");
+    if (!empty) {
+      // Replace only what looks like a fathom run, never an arbitrary folder.
+      if (!fs::exists(dir / "summary.json"))
+        throw InputError("run directory " + dir.string() +
+                         " is not empty and holds no summary.json: refusing to replace it even with --force");
+      fs::remove_all(dir, ec);
+      if (ec) throw InputError(dir.string() + ": cannot remove: " + ec.message());
+    }
+  }
+  fs::create_directories(dir, ec);
+  if (ec) throw InputError(dir.string() + ": cannot create the run directory: " + ec.message());
+}
+
+int ExecuteRun(Simulation& sim, const RunSetup& setup, const std::function<void()>& after_step) {
+  const WorldSpec& spec = sim.spec();
+  const bool progress = !setup.quiet && isatty(STDERR_FILENO);
+  const auto t0 = std::chrono::steady_clock::now();
+  auto last = t0;
+  const auto report = [&](double t) {
+    const auto now = std::chrono::steady_clock::now();
+    if (now - last < std::chrono::milliseconds(200)) return;
+    last = now;
+    const double wall = std::chrono::duration<double>(now - t0).count();
+    std::fprintf(stderr, "\r[fathom] %s  t = %.1f / %.1f s  (%3.0f%%)  %.0fx real time ", spec.name.c_str(), t,
+                 spec.duration, 100.0 * t / spec.duration, wall > 0 ? t / wall : 0.0);
+    std::fflush(stderr);
+  };
+  RunStats stats;
+  int code = kExitOk;
+  std::string status = "ok", message;
+  try {
+    if (!after_step) {
+      stats = sim.Run(progress ? std::function<void(double)>(report) : std::function<void(double)>());
+    } else {
+      // Simulation::Run's loop, with the hook after every step.
+      const uint64_t first = sim.step_count();
+      for (bool more = true; more;) {
+        more = sim.Step();
+        after_step();
+        if (progress && sim.step_count() % 2000 == 0) report(sim.time());
+      }
+      stats.steps = std::min(sim.step_count(), sim.total_steps()) - std::min(first, sim.total_steps());
+      stats.sim_time = static_cast<double>(stats.steps) * spec.step;
+      stats.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    }
+  } catch (const DivergedError& e) {
+    status = "diverged";
+    message = e.what();
+    code = kExitDiverged;
+  } catch (const PluginRuntimeError& e) {
+    status = "plugin_failed";
+    message = e.what();
+    code = kExitPluginFailed;
+  }
+  if (code != kExitOk) {
+    stats.steps = std::min(sim.step_count(), sim.total_steps());
+    stats.sim_time = static_cast<double>(stats.steps) * spec.step;
+    stats.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  }
+  if (progress) std::fprintf(stderr, "\r\033[K");
+  sim.FlushLogs();
+  WriteSummary(setup.dir.string(), sim, stats, status, message);
+  if (code != kExitOk) {
+    std::cerr << "fathom: " << (code == kExitDiverged ? "the simulation diverged: " : "") << message
+              << "\nfathom: partial output kept in " << setup.dir.string() << "\n";
+    return code;
+  }
+  if (!setup.quiet)
+    std::fprintf(stderr, "[fathom] %s: %.3g s simulated in %.3g s (%.0fx real time, %.0f steps/s) -> %s\n",
+                 spec.name.c_str(), stats.sim_time, stats.wall_time,
+                 stats.wall_time > 0 ? stats.sim_time / stats.wall_time : 0.0,
+                 stats.wall_time > 0 ? stats.steps / stats.wall_time : 0.0, setup.dir.string().c_str());
+  return kExitOk;
+}
+
+}  // namespace fathom

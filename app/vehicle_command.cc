@@ -1,0 +1,237 @@
+// fathom vehicle MODEL [--rows ROWS] [--thrusters KEY=VALUE ...]
+//
+// The thrusters are read by the thrusters plugin itself, configured in a
+// one-vehicle world exactly as <plugin file="thrusters" command="thrust"/>
+// would be, so what is printed is what an allocator receives: positions and
+// force directions (body FRD), thrust limits (the curve at -/+max_rpm), and
+// T = [d_i ; r_i x d_i] from controllers/allocation_common.
+#include "app/vehicle_command.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "app/args.h"
+#include "app/exit_codes.h"
+#include "controllers/allocation_common/configuration_matrix.h"
+#include "controllers/allocation_common/pseudo_inverse.h"
+#include "sim/error.h"
+#include "sim/frames.h"
+#include "sim/plugin_loader.h"
+#include "sim/simulation.h"
+#include "sim/vehicle_model.h"
+#include "sim/world_loader.h"
+
+namespace fathom {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string XmlEscape(const std::string& s) {
+  std::string out;
+  for (char c : s) {
+    switch (c) {
+      case '&': out += "&amp;"; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '"': out += "&quot;"; break;
+      case '\'': out += "&apos;"; break;
+      default: out += c;
+    }
+  }
+  return out;
+}
+
+std::string Format(const char* fmt, double v) {
+  if (std::fabs(v) < 5e-13) v = 0.0;  // no "-0.0000"
+  char buf[64];
+  std::snprintf(buf, sizeof buf, fmt, v);
+  return buf;
+}
+
+std::string Pad(std::string s, size_t width) {
+  if (s.size() < width) s.append(width - s.size(), ' ');
+  return s;
+}
+
+// The URDF joint whose child link has this FRD position and axis, or "?".
+std::string JointAt(const VehicleModel& model, const Eigen::Vector3d& p, const Eigen::Vector3d& d) {
+  for (const auto& [name, link] : model.links) {
+    if (link.parent_joint.empty() || !(link.axis.norm() > 0.5)) continue;
+    const Eigen::Vector3d lp = frames::FluToFrd(link.pose.translation());
+    const Eigen::Vector3d la = frames::FluToFrd(link.axis).normalized();
+    if ((lp - p).norm() < 1e-9 && (la - d).norm() < 1e-9) return link.parent_joint;
+  }
+  return "?";
+}
+
+struct Thrusters {
+  int n = 0;
+  std::vector<double> geometry, limits;
+};
+
+// Configures the thrusters plugin on `model_path` and reads what it publishes.
+Thrusters ReadThrusters(const std::string& model_path, const std::vector<std::pair<std::string, std::string>>& extra) {
+  std::string attrs;
+  for (const auto& [k, v] : extra) attrs += " " + k + "=\"" + XmlEscape(v) + "\"";
+  const std::string xml = "<world name=\"vehicle\">\n<physics step=\"0.001\" duration=\"0.001\"/>\n"
+                          "<vehicle name=\"v\" model=\"" + XmlEscape(model_path) + "\">\n"
+                          "<plugin file=\"thrusters\" command=\"thrust\"" + attrs + "/>\n</vehicle>\n</world>\n";
+  // Relative paths given with --thrusters (a thrust table) resolve against the working directory.
+  const std::string pseudo_path = (fs::current_path() / "fathom-vehicle.world").string();
+  PluginLoader loader;
+  Thrusters t;
+  try {
+    Simulation sim(LoadWorldString(xml, pseudo_path), &loader);
+    for (const std::string& c : sim.log_columns(0))
+      if (c.rfind("thrust_", 0) == 0) ++t.n;
+    const double* g = sim.signal(0, "thruster_geometry");
+    const double* l = sim.signal(0, "thruster_limits");
+    if (t.n == 0 || !g || !l) throw InputError(model_path + ": the thrusters plugin published no thrusters");
+    t.geometry.assign(g, g + 6 * t.n);
+    t.limits.assign(l, l + 2 * t.n);
+  } catch (const InputError& e) {
+    std::string msg = e.what();
+    // The synthetic world's name means nothing to the user.
+    const std::string prefix = pseudo_path + ":";
+    for (size_t pos; (pos = msg.find(prefix)) != std::string::npos;) {
+      size_t end = msg.find(": ", pos + prefix.size());
+      msg.erase(pos, end == std::string::npos ? prefix.size() : end + 2 - pos);
+    }
+    const std::string label = "plugin 'thrusters' of vehicle 'v'";
+    for (size_t pos; (pos = msg.find(label)) != std::string::npos;) msg.replace(pos, label.size(), "the thrusters plugin");
+    if (msg.find("no thrusters:") != std::string::npos)
+      throw InputError(model_path + ": no thrusters: the URDF has no fathom::Thrusters block (<gazebo><plugin "
+                       "filename=\"fathom-thrusters\"> listing <thruster joint=\"..\"/>) and no gz-sim Thruster "
+                       "blocks (docs/plugins/thrusters.md)");
+    throw InputError("reading the thrusters of " + model_path + ": " + msg);
+  }
+  return t;
+}
+
+const char* kUsage =
+    "usage: fathom vehicle MODEL [--rows ROWS] [--thrusters KEY=VALUE ...]\n\n"
+    "Prints the thrusters of the URDF MODEL as the simulation reads them (the thrusters plugin,\n"
+    "configured as <plugin file=\"thrusters\" command=\"thrust\"/>): position and force direction\n"
+    "(body FRD), thrust limits (the thrust curve at -/+max_rpm), and the configuration matrix T\n"
+    "(tau = T f; rows X Y Z in N, K M N in N m, per N of thrust) that static_allocation and\n"
+    "qp_allocation use.\n\n";
+
+}  // namespace
+
+int VehicleCommand(const std::vector<std::string>& argv) {
+  const std::vector<OptionSpec> options = {
+      {"rows", true, false, "also the block of T for an allocator's rows=\"ROWS\", e.g. \"X Y N\""},
+      {"thrusters", true, true, "a thrusters-plugin parameter KEY=VALUE, as on <plugin file=\"thrusters\" KEY=\"VALUE\"/>"},
+      {"help", false, false, "this help"}};
+  const ParsedArgs a = ParseArgs(argv, options);
+  if (a.Has("help")) {
+    std::cout << kUsage << OptionsHelp(options);
+    return kExitOk;
+  }
+  if (a.positionals.size() != 1)
+    throw InputError(std::string(a.positionals.empty() ? "missing" : "more than one") +
+                     " MODEL: usage: fathom vehicle MODEL [--rows ROWS] [--thrusters KEY=VALUE ...]");
+  const std::string model_path = fs::absolute(a.positionals[0]).lexically_normal().string();
+  std::vector<std::pair<std::string, std::string>> extra;
+  if (a.Has("thrusters"))
+    for (const std::string& kv : a.values.at("thrusters")) {
+      const size_t eq = kv.find('=');
+      if (eq == std::string::npos || eq == 0)
+        throw InputError("--thrusters: expected KEY=VALUE (e.g. max_rpm=3000), got '" + kv + "'");
+      const std::string key = kv.substr(0, eq);
+      if (key == "command")
+        throw InputError("--thrusters command=...: allocators need command=\"thrust\"; the limits are printed in N");
+      if (key.find_first_not_of("abcdefghijklmnopqrstuvwxyz_") != std::string::npos)
+        throw InputError("--thrusters: '" + key + "' is not a thrusters-plugin parameter name");
+      extra.emplace_back(key, kv.substr(eq + 1));
+    }
+  std::vector<int> rows;
+  if (a.Has("rows")) {
+    try {
+      rows = allocation::ParseRows(a.Get("rows"));
+    } catch (const std::invalid_argument& e) {
+      throw InputError(std::string("--rows: ") + e.what());
+    }
+  }
+
+  const VehicleModel model = LoadVehicleModel(model_path);
+  const Thrusters th = ReadThrusters(model_path, extra);
+  const int n = th.n;
+  const allocation::Matrix6Xd T = allocation::ConfigurationFromGeometry(th.geometry.data(), n);
+
+  std::ostringstream out;
+  out << "vehicle " << model.name << "  (" << model_path << ")\n";
+  out << "  mass " << Format("%.6g", model.mass) << " kg\n\n";
+  out << n << " thrusters (body FRD at the body origin; a positive thrust pushes along d):\n";
+  out << "   #  " << Pad("joint", 18) << "     x [m]     y [m]     z [m]       d_x       d_y       d_z"
+      << "    min [N]    max [N]\n";
+  for (int i = 0; i < n; ++i) {
+    const double* g = &th.geometry[static_cast<size_t>(6 * i)];
+    const Eigen::Vector3d p(g[0], g[1], g[2]), d = Eigen::Vector3d(g[3], g[4], g[5]).normalized();
+    out << Format("%4.0f", i + 1.0) << "  " << Pad(JointAt(model, p, d), 18);
+    for (int k = 0; k < 3; ++k) out << Format("%10.4f", p[k]);
+    for (int k = 0; k < 3; ++k) out << Format("%10.4f", d[k]);
+    out << Format("%11.3f", th.limits[static_cast<size_t>(2 * i)])
+        << Format("%11.3f", th.limits[static_cast<size_t>(2 * i + 1)]) << "\n";
+  }
+
+  const auto print_matrix = [&](const Eigen::MatrixXd& M, const std::vector<int>& row_ids) {
+    std::string head = "      ";
+    for (int i = 0; i < n; ++i) head += Pad("", i + 1 >= 10 ? 7 : 8) + "T" + std::to_string(i + 1);
+    out << head << "\n";
+    for (Eigen::Index r = 0; r < M.rows(); ++r) {
+      out << "   " << allocation::RowNames()[static_cast<size_t>(row_ids[static_cast<size_t>(r)])] << "  ";
+      for (int i = 0; i < n; ++i) out << Format("%10.4f", M(r, i));
+      out << "\n";
+    }
+  };
+  const std::vector<int> all = {0, 1, 2, 3, 4, 5};
+  out << "\nconfiguration matrix T (tau = T f; rows X Y Z in N, K M N in N m, per N of thrust):\n";
+  print_matrix(T, all);
+  const auto rank_line = [&](const std::vector<int>& r) {
+    const Eigen::MatrixXd Ts = allocation::SelectRows(T, r);
+    const int rank = allocation::Rank(Ts);
+    out << "  rank " << rank;
+    if (rank == static_cast<int>(r.size())) {
+      out << ": " << allocation::RowsText(r) << " can be set independently\n";
+    } else {
+      out << " < " << r.size() << ": " << allocation::RowsText(r)
+          << " cannot be set independently (static_allocation refuses these rows; use rows=\""
+          << allocation::RowsText(allocation::IndependentRows(T, r)) << "\")\n";
+      return;
+    }
+    // How far the pseudo-inverse (W = I) with the scale policy reaches along each row alone.
+    const Eigen::MatrixXd P = allocation::WeightedPseudoInverse(Ts, Eigen::VectorXd::Ones(n));
+    out << "  largest wrench along one row alone, static allocation (W = I, saturation=\"scale\"):\n   ";
+    for (size_t k = 0; k < r.size(); ++k) {
+      const Eigen::VectorXd f = P.col(static_cast<Eigen::Index>(k));
+      double reach_pos = INFINITY, reach_neg = INFINITY;
+      for (int i = 0; i < n; ++i) {
+        const double lo = th.limits[static_cast<size_t>(2 * i)], hi = th.limits[static_cast<size_t>(2 * i + 1)];
+        if (f[i] > 0) reach_pos = std::min(reach_pos, hi / f[i]), reach_neg = std::min(reach_neg, lo / -f[i]);
+        if (f[i] < 0) reach_pos = std::min(reach_pos, lo / f[i]), reach_neg = std::min(reach_neg, hi / -f[i]);
+      }
+      const std::string unit = r[k] < 3 ? " N" : " N m";
+      out << " " << allocation::RowNames()[static_cast<size_t>(r[k])] << " +" << Format("%.4g", reach_pos) << "/-"
+          << Format("%.4g", reach_neg) << unit << (k + 1 < r.size() ? "," : "\n");
+    }
+  };
+  rank_line(all);
+  if (!rows.empty() && rows != all) {
+    out << "\nrows " << allocation::RowsText(rows) << " (--rows), the block an allocator with rows=\""
+        << allocation::RowsText(rows) << "\" uses:\n";
+    print_matrix(allocation::SelectRows(T, rows), rows);
+    rank_line(rows);
+  }
+  std::cout << out.str();
+  return kExitOk;
+}
+
+}  // namespace fathom

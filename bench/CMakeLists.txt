@@ -1,0 +1,33 @@
+# Benchmarks (Google Benchmark: Debian's libbenchmark-dev). Run from the build
+# folder: bin/bench_allocation (docs/controllers/allocation.md reads its output).
+find_package(benchmark QUIET)
+if(NOT benchmark_FOUND)
+  message(STATUS "Google Benchmark not found (apt-get install libbenchmark-dev): benchmarks are not built")
+  return()
+endif()
+
+add_executable(bench_allocation bench_allocation.cc)
+target_link_libraries(bench_allocation PRIVATE fathom_sim benchmark::benchmark)
+target_compile_definitions(bench_allocation PRIVATE
+  FATHOM_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+  FATHOM_PLUGIN_DIR="${FATHOM_PLUGIN_OUTPUT_DIR}")
+# GCC 12 warns inside Eigen's triangular products (a known false positive).
+target_compile_options(bench_allocation PRIVATE -Wall -Wextra -Wno-maybe-uninitialized)
+# T and the thrust limits come from the URDF through the thrusters plugin.
+add_dependencies(bench_allocation thrusters)
+
+# The physics step against a bare Bullet step measured in the same run.
+add_executable(bench_step bench_step.cc)
+target_link_libraries(bench_step PRIVATE fathom_sim benchmark::benchmark)
+target_compile_definitions(bench_step PRIVATE
+  FATHOM_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+  FATHOM_PLUGIN_DIR="${FATHOM_PLUGIN_OUTPUT_DIR}")
+add_dependencies(bench_step ${FATHOM_PLUGINS})
+
+# Rendering frames per second end to end, with the draw / read-back / encode breakdown.
+add_executable(bench_render bench_render.cc)
+target_link_libraries(bench_render PRIVATE fathom_render fathom_sim benchmark::benchmark)
+target_compile_definitions(bench_render PRIVATE
+  FATHOM_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+  FATHOM_PLUGIN_DIR="${FATHOM_PLUGIN_OUTPUT_DIR}")
+add_dependencies(bench_render scripted_wrench hydrodynamics restoring)

@@ -1,0 +1,160 @@
+// `fathom render` end to end, as a user runs it: frames at duration x fps of
+// the requested size, the same CSV as `fathom run` (rendering never changes
+// the simulation), no display needed, --video with and without ffmpeg, and
+// bad input (a missing mesh, bad options) as exit code 2 with a clear message.
+#include <gtest/gtest.h>
+#include <stdlib.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "render/png_io.h"
+#include "support/world_fixture.h"
+
+namespace fathom {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string Slurp(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+struct Result {
+  int code;
+  std::string out, err;
+};
+
+// Runs the fathom binary with `args` (shell words) and `env` prefixed, DISPLAY unset.
+Result Fathom(const std::string& args, const std::string& env = "") {
+  const std::string dir = testing::TempDir("render_cli_io");
+  const std::string cmd = "env -u DISPLAY -u WAYLAND_DISPLAY " + env + " " + FATHOM_EXE + " " + args + " >" + dir +
+                          "/out 2>" + dir + "/err";
+  const int status = std::system(cmd.c_str());
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, Slurp(dir + "/out"), Slurp(dir + "/err")};
+}
+
+size_t CountFrames(const std::string& dir) {
+  size_t n = 0;
+  for (const auto& e : fs::directory_iterator(dir)) n += e.path().extension() == ".png";
+  return n;
+}
+
+const std::string kWorld = testing::SourceDir() + "/worlds/default.world";
+
+TEST(RenderCli, WritesDurationTimesFpsFramesOfTheRequestedSize) {
+  const std::string out = testing::TempDir("render_cli") + "/run";
+  const Result r = Fathom("render " + kWorld + " --out " + out + " --duration 1.5 --fps 8 --size 240x136 --quiet");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.out, "");  // stdout stays clean
+  EXPECT_EQ(r.err, "");  // --quiet
+  EXPECT_EQ(CountFrames(out + "/frames"), 12u);
+  EXPECT_TRUE(fs::exists(out + "/frames/frame_00011.png"));
+  int w = 0, h = 0;
+  render::ReadPngRgb(out + "/frames/frame_00000.png", &w, &h);
+  EXPECT_EQ(w, 240);
+  EXPECT_EQ(h, 136);
+  EXPECT_TRUE(fs::exists(out + "/summary.json"));
+  EXPECT_NE(Slurp(out + "/summary.json").find("\"physics_steps\": 1500"), std::string::npos);
+}
+
+TEST(RenderCli, TheCsvIsTheSameWithAndWithoutRendering) {
+  const std::string dir = testing::TempDir("render_cli");
+  ASSERT_EQ(Fathom("run " + kWorld + " --out " + dir + "/run --duration 2 --seed 7 --quiet").code, 0);
+  const Result r = Fathom("render " + kWorld + " --out " + dir + "/render --duration 2 --seed 7 --quiet "
+                          "--fps 5 --size 160x90 --camera top");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string a = Slurp(dir + "/run/rov.csv"), b = Slurp(dir + "/render/rov.csv");
+  ASSERT_GT(a.size(), 1000u);
+  EXPECT_TRUE(a == b) << "rov.csv differs between fathom run and fathom render";
+}
+
+TEST(RenderCli, ReportsTheFrameRateAndBreakdown) {
+  const std::string out = testing::TempDir("render_cli") + "/run";
+  const Result r = Fathom("render " + kWorld + " --out " + out + " --duration 0.5 --fps 10 --size 160x90");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("5 frames (1 camera, 160x90"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("draw"), std::string::npos);
+  EXPECT_NE(r.err.find("read-back"), std::string::npos);
+  EXPECT_NE(r.err.find("PNG encode"), std::string::npos);
+}
+
+TEST(RenderCli, VideoWithoutFfmpegSaysSoAndKeepsTheFrames) {
+  const std::string out = testing::TempDir("render_cli") + "/run";
+  const Result r = Fathom("render " + kWorld + " --out " + out + " --duration 0.5 --fps 4 --size 64x48 --video " +
+                              out + ".mp4",
+                          "PATH=/nonexistent");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("ffmpeg is not installed"), std::string::npos) << r.err;
+  EXPECT_EQ(CountFrames(out + "/frames"), 2u);
+  EXPECT_FALSE(fs::exists(out + ".mp4"));
+}
+
+TEST(RenderCli, VideoWithFfmpegAssemblesTheFrames) {
+  // A stand-in ffmpeg that records its arguments and writes the output file.
+  const std::string bin = testing::TempDir("render_cli_bin");
+  {
+    std::ofstream s(bin + "/ffmpeg");
+    s << "#!/bin/sh\necho \"$@\" > " << bin << "/args\nfor last; do :; done\necho mp4 > \"$last\"\n";
+  }
+  fs::permissions(bin + "/ffmpeg", fs::perms::owner_all);
+  const std::string out = testing::TempDir("render_cli") + "/run";
+  const Result r = Fathom("render " + kWorld + " --out " + out + " --duration 0.5 --fps 6 --size 64x48 --video " +
+                              out + "/mission.mp4",
+                          "PATH=" + bin + ":/usr/bin:/bin");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string args = Slurp(bin + "/args");
+  EXPECT_NE(args.find("-framerate 6 "), std::string::npos) << args;
+  EXPECT_NE(args.find("-i " + out + "/frames/frame_%05d.png"), std::string::npos) << args;
+  EXPECT_NE(args.find("-pix_fmt yuv420p"), std::string::npos) << args;
+  EXPECT_TRUE(fs::exists(out + "/mission.mp4"));
+  EXPECT_NE(r.err.find("video -> " + out + "/mission.mp4"), std::string::npos) << r.err;
+}
+
+TEST(RenderCli, MissingMeshIsExitCode2NamingTheFile) {
+  const std::string dir = testing::TempDir("render_cli_mesh");
+  std::ofstream(dir + "/v.urdf") << R"(<robot name="v"><link name="base_link">
+    <inertial><mass value="1"/><inertia ixx="0.1" ixy="0" ixz="0" iyy="0.1" iyz="0" izz="0.1"/></inertial>
+    <visual><geometry><mesh filename="meshes/hull.stl"/></geometry></visual></link></robot>)";
+  std::ofstream(dir + "/w.world") << R"(<world name="w"><physics duration="1"/>
+    <vehicle name="v" model="v.urdf"/></world>)";
+  const Result r = Fathom("render " + dir + "/w.world --out " + dir + "/run");
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find(dir + "/meshes/hull.stl"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir + "/run"));
+}
+
+TEST(RenderCli, BadOptionsAreExitCode2) {
+  const std::string out = testing::TempDir("render_cli") + "/run";
+  Result r = Fathom("render " + kWorld + " --out " + out + " --size 640x");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("--size"), std::string::npos) << r.err;
+  r = Fathom("render " + kWorld + " --out " + out + " --camera chace");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("did you mean 'chase'"), std::string::npos) << r.err;
+  r = Fathom("render " + kWorld + " --out " + out + " --duration 2 --to 3");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("past the end of the run"), std::string::npos) << r.err;
+  r = Fathom("render " + kWorld + " --out " + out + " --fps 0");
+  EXPECT_EQ(r.code, 2);
+  r = Fathom("render " + kWorld + " --out " + out + " --fpss 10");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("did you mean '--fps'"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(out));
+}
+
+TEST(RenderCli, HelpListsTheRunOptionsToo) {
+  const Result r = Fathom("render --help");
+  EXPECT_EQ(r.code, 0);
+  for (const char* o : {"--out", "--duration", "--seed", "--set", "--quiet", "--force", "--fps", "--size", "--camera",
+                        "--from", "--to", "--video"})
+    EXPECT_NE(r.out.find(o), std::string::npos) << o;
+}
+
+}  // namespace
+}  // namespace fathom
