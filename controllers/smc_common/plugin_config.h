@@ -29,6 +29,7 @@
 #include <string>
 #include <vector>
 
+#include "channel_stats.h"
 #include "model3dof.h"
 #include "reference_rates.h"
 
@@ -185,6 +186,8 @@ inline RateSource ReadRateSource(const Params& p) {
 // roll or pitch are an error: these controllers have no law for them.
 struct OwnedChannels {
   bool u = false, v = false, yaw = false;
+  // Channel i: 0 surge, 1 sway, 2 yaw.
+  bool owns(int i) const { return i == 0 ? u : i == 1 ? v : yaw; }
 };
 inline OwnedChannels ReadOwned(const Host& host, const char* plugin) {
   if (host.owns(FATHOM_TZ) || host.owns(FATHOM_TK) || host.owns(FATHOM_TM))
@@ -198,6 +201,26 @@ inline OwnedChannels ReadOwned(const Host& host, const char* plugin) {
   if (!o.u && !o.v && !o.yaw)
     throw std::runtime_error(std::string(plugin) + " owns none of u, v, yaw: give dofs=\"u v yaw\" or a subset");
   return o;
+}
+
+// A parameter that must be > 0.
+inline double PositiveParam(const Params& p, const std::string& key, double def) {
+  const double v = p.Double(key, def);
+  p.Check(v > 0.0, key, "a value > 0");
+  return v;
+}
+
+// Per owned channel: rms_err_<d>, max_err_<d>, max_s_<d>, chatter_<d> into summary.json.
+inline void ReportChannelMetrics(Host& host, const OwnedChannels& owned, const ChannelStats (&stats)[3]) {
+  static const char* const kNames[3] = {"u", "v", "yaw"};
+  for (int i = 0; i < 3; ++i) {
+    if (!owned.owns(i)) continue;
+    const std::string d = kNames[i];
+    host.Metric("rms_err_" + d, stats[i].rms_err());
+    host.Metric("max_err_" + d, stats[i].max_err());
+    host.Metric("max_s_" + d, stats[i].max_s());
+    host.Metric("chatter_" + d, stats[i].chatter());
+  }
 }
 
 }  // namespace fathom::smc

@@ -49,12 +49,12 @@ class SmcImproved {
     for (const ChannelDef& c : kChannels) {
       smc::ImprovedChannelGains& cg = g.*c.gains;
       const std::string n = c.group;
-      cg.lambda = Positive(p, n + ".lambda", cg.lambda);
-      cg.epsilon = Positive(p, n + ".epsilon", cg.epsilon);
-      cg.k_c = Positive(p, n + ".k_c", cg.k_c);
-      cg.mu = Positive(p, n + ".mu", cg.mu);
+      cg.lambda = smc::PositiveParam(p, n + ".lambda", cg.lambda);
+      cg.epsilon = smc::PositiveParam(p, n + ".epsilon", cg.epsilon);
+      cg.k_c = smc::PositiveParam(p, n + ".k_c", cg.k_c);
+      cg.mu = smc::PositiveParam(p, n + ".mu", cg.mu);
     }
-    g.integral_limit = Positive(p, "integral_limit", g.integral_limit);
+    g.integral_limit = smc::PositiveParam(p, "integral_limit", g.integral_limit);
     const smc::ModelConfig model = smc::ReadModel(p, host);
     rates_ = smc::ReferenceRateEstimator(smc::ReadRateSource(p));
     metrics_from_ = p.Double("metrics_from", 0.0);
@@ -126,24 +126,10 @@ class SmcImproved {
     }
   }
 
-  void Finish(fathom::Host& host) {
-    for (int i = 0; i < 3; ++i) {
-      if (!Owns(i)) continue;
-      const std::string d = kChannels[i].name;
-      host.Metric("rms_err_" + d, stats_[i].rms_err());
-      host.Metric("max_err_" + d, stats_[i].max_err());
-      host.Metric("max_s_" + d, stats_[i].max_s());
-      host.Metric("chatter_" + d, stats_[i].chatter());
-    }
-  }
+  void Finish(fathom::Host& host) { smc::ReportChannelMetrics(host, owned_, stats_); }
 
  private:
-  static double Positive(const Params& p, const std::string& key, double def) {
-    const double v = p.Double(key, def);
-    p.Check(v > 0.0, key, "a value > 0");
-    return v;
-  }
-  bool Owns(int i) const { return i == 0 ? owned_.u : i == 1 ? owned_.v : owned_.yaw; }
+  bool Owns(int i) const { return owned_.owns(i); }
 
   struct Log {
     double ref[3] = {0, 0, 0};

@@ -36,13 +36,13 @@ class SmcSimple {
 
   void Configure(const Params& p, fathom::Host& host) {
     smc::SimpleSmcGains& g = gains_;
-    g.epsilon_u = Positive(p, "surge.epsilon", g.epsilon_u);
-    g.delta_u = Positive(p, "surge.delta", g.delta_u);
-    g.epsilon_v = Positive(p, "sway.epsilon", g.epsilon_v);
-    g.delta_v = Positive(p, "sway.delta", g.delta_v);
-    g.c_yaw = Positive(p, "yaw.c", g.c_yaw);
-    g.epsilon_yaw = Positive(p, "yaw.epsilon", g.epsilon_yaw);
-    g.delta_yaw = Positive(p, "yaw.delta", g.delta_yaw);
+    g.epsilon_u = smc::PositiveParam(p, "surge.epsilon", g.epsilon_u);
+    g.delta_u = smc::PositiveParam(p, "surge.delta", g.delta_u);
+    g.epsilon_v = smc::PositiveParam(p, "sway.epsilon", g.epsilon_v);
+    g.delta_v = smc::PositiveParam(p, "sway.delta", g.delta_v);
+    g.c_yaw = smc::PositiveParam(p, "yaw.c", g.c_yaw);
+    g.epsilon_yaw = smc::PositiveParam(p, "yaw.epsilon", g.epsilon_yaw);
+    g.delta_yaw = smc::PositiveParam(p, "yaw.delta", g.delta_yaw);
     const std::string sw = p.String("switching", "sat");
     if (sw == "sat") {
       g.switching = smc::Switching::kSat;
@@ -100,24 +100,10 @@ class SmcSimple {
     }
   }
 
-  void Finish(fathom::Host& host) {
-    for (int i = 0; i < 3; ++i) {
-      if (!Owns(i)) continue;
-      const std::string d = kNames[i];
-      host.Metric("rms_err_" + d, stats_[i].rms_err());
-      host.Metric("max_err_" + d, stats_[i].max_err());
-      host.Metric("max_s_" + d, stats_[i].max_s());
-      host.Metric("chatter_" + d, stats_[i].chatter());
-    }
-  }
+  void Finish(fathom::Host& host) { smc::ReportChannelMetrics(host, owned_, stats_); }
 
  private:
-  static double Positive(const Params& p, const std::string& key, double def) {
-    const double v = p.Double(key, def);
-    p.Check(v > 0.0, key, "a value > 0");
-    return v;
-  }
-  bool Owns(int i) const { return i == 0 ? owned_.u : i == 1 ? owned_.v : owned_.yaw; }
+  bool Owns(int i) const { return owned_.owns(i); }
 
   smc::SimpleSmcGains gains_;
   smc::Model3Dof model_;
