@@ -11,6 +11,8 @@
 //        and its derivative 2 pi f amplitude cos(...) to ref_dot
 // Variables: x y z roll pitch yaw u v w p q r. Angles in rad; yaw references are
 // wrapped to (-pi, pi]. Steps have ref_dot = 0 (a jump has no derivative).
+// The plugin writes only the variables some segment names (before the first
+// step that names one, it is 0), so a guidance plugin can own the others.
 //
 //   <plugin file="references">
 //     <step at="0" u="0.3" z="2" yaw="0"/>
@@ -58,6 +60,15 @@ class ReferenceSchedule {
     std::stable_sort(steps_.begin(), steps_.end(), [](const Step& a, const Step& b) { return a.at < b.at; });
   }
   void AddSine(const Sine& s) { sines_.push_back(s); }
+
+  // Variables any segment names: the entries the plugin writes.
+  std::array<bool, 12> Named() const {
+    std::array<bool, 12> n{};
+    for (const Step& s : steps_)
+      for (int i = 0; i < 12; ++i) n[i] = n[i] || s.set[i];
+    for (const Sine& s : sines_) n[s.var] = true;
+    return n;
+  }
 
   // ref and ref_dot at time t.
   void Evaluate(double t, double ref[12], double ref_dot[12]) const {

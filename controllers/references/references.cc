@@ -57,14 +57,24 @@ class References {
       if (!(s.to > s.from)) throw ParamError("sine.to", g.Line("to"), "expected a time after from");
       schedule_.AddSine(s);
     }
+    named_ = schedule_.Named();
     ref_ = host.Signal(FATHOM_SIG_REF, FATHOM_STATE_SIZE);
     ref_dot_ = host.Signal(FATHOM_SIG_REF_DOT, FATHOM_STATE_SIZE);
   }
 
-  void Step(const fathom::StepInfo& info) { schedule_.Evaluate(info.t, ref_, ref_dot_); }
+  void Step(const fathom::StepInfo& info) {
+    double r[12], rd[12];
+    schedule_.Evaluate(info.t, r, rd);
+    for (int i = 0; i < 12; ++i)
+      if (named_[i]) {
+        ref_[i] = r[i];
+        ref_dot_[i] = rd[i];
+      }
+  }
 
  private:
   refs::ReferenceSchedule schedule_;
+  std::array<bool, 12> named_{};
   double* ref_ = nullptr;
   double* ref_dot_ = nullptr;
 };

@@ -62,6 +62,10 @@ TEST(ReferencesPlugin, WritesTheBusAndRejectsEmptySteps) {
   for (int i = 0; i < 600; ++i) b.sim->Step();
   EXPECT_EQ(b.sim->signal(0, "ref")[FATHOM_U], 0.6);
   EXPECT_EQ(b.sim->signal(0, "ref")[FATHOM_YAW], -1.0);
+  // Variables no segment names are left to others: write one, it stays.
+  const_cast<double*>(b.sim->signal(0, "ref"))[FATHOM_Z] = 7.0;
+  for (int i = 0; i < 200; ++i) b.sim->Step();
+  EXPECT_EQ(b.sim->signal(0, "ref")[FATHOM_Z], 7.0);
   try {
     testing::BuildWorld(R"(<world name="r"><physics step="0.001" duration="1"/>
       <vehicle name="rov" model="@MODELS@/bluerov2_heavy/bluerov2_heavy.urdf">
