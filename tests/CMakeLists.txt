@@ -60,3 +60,7 @@ add_test(NAME example_plugin_out_of_tree
   COMMAND ${CMAKE_COMMAND} -E env FATHOM_BUILD=${CMAKE_BINARY_DIR} SRC=${CMAKE_SOURCE_DIR}
           CMAKE=${CMAKE_COMMAND} bash ${CMAKE_SOURCE_DIR}/tests/integration/example_plugin_test.sh)
 set_tests_properties(example_plugin_out_of_tree PROPERTIES TIMEOUT 600)
+
+# Every thesis experiment world loads and runs (2 simulated seconds each).
+add_test(NAME thesis_worlds
+  COMMAND bash ${CMAKE_SOURCE_DIR}/tests/integration/thesis_worlds_test.sh $<TARGET_FILE:fathom> ${CMAKE_SOURCE_DIR}/worlds/thesis)

@@ -25,14 +25,7 @@ using pid::WrapError;
 
 constexpr double kDeg = M_PI / 180.0;
 
-std::string Catch(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const std::exception& e) {
-    return e.what();
-  }
-  return "";
-}
+using testing::Catch;
 
 // ------------------------------------------------------------ angle wrapping
 

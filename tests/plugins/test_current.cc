@@ -23,14 +23,7 @@ using current::DepthProfile;
 using current::GaussMarkov;
 using current::Gaussian;
 
-std::string Catch(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const std::exception& e) {
-    return e.what();
-  }
-  return "";
-}
+using testing::Catch;
 
 // ---------------------------------------------------------------- the model
 

@@ -19,14 +19,7 @@ namespace {
 using disturbance::Disturbance;
 using disturbance::Vector6d;
 
-std::string Catch(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const std::exception& e) {
-    return e.what();
-  }
-  return "";
-}
+using testing::Catch;
 
 Vector6d V6(double a, double b, double c, double d, double e, double f) {
   Vector6d v;

@@ -19,14 +19,7 @@ using sensor::kNumChannels;
 using sensor::SensorConfig;
 using sensor::StateSensorModel;
 
-std::string Catch(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const std::exception& e) {
-    return e.what();
-  }
-  return "";
-}
+using testing::Catch;
 
 // ---------------------------------------------------------------- the model
 

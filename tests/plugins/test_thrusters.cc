@@ -56,14 +56,7 @@ std::vector<double> RpmTrace(ThrusterBank* bank, int steps, const std::function<
   return out;
 }
 
-std::string Catch(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const std::exception& e) {
-    return e.what();
-  }
-  return "";
-}
+using testing::Catch;
 
 // ------------------------------------------------------------ thrust curve
 

@@ -16,14 +16,7 @@ using testing::BuildWorld;
 
 std::string TestPlugin(const std::string& name) { return std::string(FATHOM_TEST_PLUGIN_DIR) + "/fathom_" + name + ".so"; }
 
-std::string Catch(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const std::exception& e) {
-    return e.what();
-  }
-  return "";
-}
+using testing::Catch;
 
 // A BlueROV2 Heavy at 2 m depth with the given plugin elements, no hydrodynamics.
 std::string World(const std::string& plugins, const std::string& physics = "step=\"0.001\" duration=\"1\"") {

@@ -38,6 +38,16 @@ inline std::string TempDir(const std::string& tag = "fathom_test") {
   return d ? std::string(d) : std::string();
 }
 
+// The message of what `f` throws, or "" if it throws nothing.
+inline std::string Catch(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+  return "";
+}
+
 inline std::vector<std::string> TestSearchPath() {
   return {FATHOM_PLUGIN_DIR, FATHOM_TEST_PLUGIN_DIR};
 }
