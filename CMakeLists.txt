@@ -67,7 +67,7 @@ target_compile_options(fathom_sim PRIVATE -Wall -Wextra)
 # --- Built-in plugins: built and loaded exactly like third-party ones.
 # Each plugins/<name>/<name>.cc is one plugin library.
 set(FATHOM_PLUGINS "")
-foreach(p IN ITEMS scripted_wrench hydrodynamics restoring current disturbance thrusters state_sensor)
+foreach(p IN ITEMS scripted_wrench hydrodynamics restoring current disturbance thrusters state_sensor metrics)
   if(EXISTS "${CMAKE_SOURCE_DIR}/plugins/${p}/${p}.cc")
     fathom_add_plugin(${p} plugins/${p}/${p}.cc)
     # Built-in plugins read the URDF's <gazebo> blocks with tinyxml2.
