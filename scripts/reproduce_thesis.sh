@@ -2,7 +2,7 @@
 # Reruns the thesis's chapter-5 experiments (worlds/thesis/*.world) and builds
 # results/thesis/table.md plus the figures. One command:
 #   scripts/reproduce_thesis.sh            (from anywhere)
-# Environment: FATHOM=path/to/fathom (default: build-exp, then build),
+# Environment: FATHOM=path/to/fathom (default: build/bin/fathom),
 #              JOBS=N (default: nproc), RUNS=dir (default: runs/thesis),
 #              RESULTS=dir (default: results/thesis).
 set -euo pipefail
@@ -29,12 +29,12 @@ fi
 
 # 2. the fathom binary
 if [ -z "${FATHOM:-}" ]; then
-  for c in "$ROOT/build-exp/bin/fathom" "$ROOT/build/bin/fathom"; do
+  for c in "$ROOT/build/bin/fathom"; do
     if [ -x "$c" ]; then FATHOM="$c"; break; fi
   done
 fi
 if [ -z "${FATHOM:-}" ] || [ ! -x "$FATHOM" ]; then
-  echo "reproduce_thesis: error: no fathom binary; build it (cmake -S $ROOT -B $ROOT/build && make -C $ROOT/build fathom) or set FATHOM=" >&2
+  echo "reproduce_thesis: error: no fathom binary: run scripts/setup.sh first, or set FATHOM=" >&2
   exit 1
 fi
 export FATHOM RUNS
