@@ -64,3 +64,7 @@ set_tests_properties(example_plugin_out_of_tree PROPERTIES TIMEOUT 600)
 # Every thesis experiment world loads and runs (2 simulated seconds each).
 add_test(NAME thesis_worlds
   COMMAND bash ${CMAKE_SOURCE_DIR}/tests/integration/thesis_worlds_test.sh $<TARGET_FILE:fathom> ${CMAKE_SOURCE_DIR}/worlds/thesis)
+# The thesis's claims that hold in fathom, from the computed metrics (full-length E5-E9 runs).
+add_test(NAME thesis_claims
+  COMMAND bash ${CMAKE_SOURCE_DIR}/tests/integration/thesis_claims_test.sh $<TARGET_FILE:fathom> ${CMAKE_SOURCE_DIR}/worlds/thesis)
+set_tests_properties(thesis_claims PROPERTIES TIMEOUT 600)
