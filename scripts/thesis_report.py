@@ -106,9 +106,9 @@ def step_response(t, y, ref, t_step, t_end, y0, y1, band_frac=0.05):
 def e1():
     w("## E1 — MEDUSA planar, simple vs improved SMC (thesis §5.1.6)")
     w()
-    w("Setup difference: the thesis's inertial-velocity references ẋ_d = ẏ_d = 0.2 m/s are NOT "
-      "available as a plugin; fathom uses body-frame u_d = v_d = 0.2 m/s instead (same 0.28 m/s speed), "
-      "with ψ_d = 1.5 cos(0.4 t). Controller model +25 %, noise power 1e-6, thrusters 0.1 s.")
+    w("References as in the thesis: ẋ_d = ẏ_d = 0.2 m/s (NED), turned into body-frame u_d, v_d and "
+      "their derivatives by eq. 3.13–3.15 with the reference heading ψ_d = 1.5 cos(0.4 t) "
+      "(`references` `<inertial_velocity>`). Controller model +25 %, noise power 1e-6, thrusters 0.1 s.")
     w()
     if missing(["e1_medusa_simple", "e1_medusa_improved"]):
         return
@@ -453,6 +453,67 @@ def e9():
     w()
 
 
+# ------------------------------------------------------------------ E10
+def e10():
+    w("## E10 — real-tank paths with DVL+IMU dead reckoning, no sway control (thesis §6.2.2)")
+    w()
+    w("BlueROV2 Heavy, Aguiar, SMC on u and yaw only, `state_sensor mode=\"dead_reckoning\"`. "
+      "Lawnmower 4 × 4 m legs, 1.5 m apart, half-circle turns of 0.75 m at 0.1 m/s; circle of radius 1.5 m at 0.2 m/s "
+      "(sizes chosen by fathom). 'estimated' cte is the guidance's, from the dead-reckoned position (what the thesis "
+      "could measure); 'true' is from the simulator's true position.")
+    w()
+    if missing(["e10_lawnmower_tank", "e10_circle_tank"]):
+        return
+    lm, ci = load("e10_lawnmower_tank"), load("e10_circle_tank")
+    # Lawnmower: sections alternate leg (even) and half-circle turn (odd); turn k is about
+    # (4, 0.75 + 1.5 k) for even k, (0, ...) for odd k, radius 0.75.
+    arc = (lm["section"].astype(int) % 2) == 1
+    est_arc = float(np.max(np.abs(lm["cte"][arc]))) if np.any(arc) else float("nan")
+    true_arc = float("nan")
+    if np.any(arc):
+        k = (lm["section"][arc].astype(int) - 1) // 2
+        cx = np.where(k % 2 == 0, 4.0, 0.0)
+        cy = 0.75 + 1.5 * k
+        true_arc = float(np.max(np.abs(np.hypot(lm["x"][arc] - cx, lm["y"][arc] - cy) - 0.75)))
+    m = lm["_metrics"].get("aguiar", {})
+    mc = ci["_metrics"].get("aguiar", {})
+    after = ci["t"] >= 5.0  # after the start transient
+    est_mean = float(np.mean(np.abs(ci["cte"][after])))
+    true_mean = float(np.mean(np.abs(np.hypot(ci["x"][after] - 0.0, ci["y"][after] - 1.5) - 1.5)))
+    w("| path | metric | estimated (DR) | true | thesis | path completed |")
+    w("|---|---|---|---|---|---|")
+    w(f"| lawnmower 0.1 m/s | max abs cte on the turns (m) | {fmt(est_arc, 3)} | {fmt(true_arc, 3)} | 0.1 | {fmt(m.get('path_completed'), 3)} |")
+    w(f"| circle 0.2 m/s | mean abs cte, t ≥ 5 s (m) | {fmt(est_mean, 3)} | {fmt(true_mean, 3)} | 0.11 | {fmt(mc.get('path_completed'), 3)} |")
+    w()
+    verdict("E10", "lawnmower: max cte on the turns about 0.1 m (test: estimated 0.05–0.2 m)",
+            0.05 <= est_arc <= 0.2, f"estimated {fmt(est_arc, 3)} m, true {fmt(true_arc, 3)} m (thesis 0.1 m)")
+    verdict("E10", "circle: mean cte about 0.11 m (test: estimated 0.055–0.22 m)",
+            0.055 <= est_mean <= 0.22, f"estimated {fmt(est_mean, 3)} m, true {fmt(true_mean, 3)} m (thesis 0.11 m)")
+    def done(mt):
+        ct = mt.get("completion_time")
+        return ct is not None and math.isfinite(ct) and (mt.get("path_completed") or 0) >= 0.9
+    verdict("E10", "both paths completed (test: mission finished and the vehicle's progress ≥ 0.9 of the path)",
+            done(m) and done(mc),
+            f"lawnmower {fmt(m.get('path_completed'), 3)} at t = {fmt(m.get('completion_time'), 1)} s, "
+            f"circle {fmt(mc.get('path_completed'), 3)} at t = {fmt(mc.get('completion_time'), 1)} s")
+    fig, ax = plt.subplots(1, 2, figsize=(11, 4.5))
+    for a, r, p, ttl in ((ax[0], lm, lawnmower_path(4, 4, 1.5, 0.75), "lawnmower 0.1 m/s"),
+                         (ax[1], ci, np.c_[1.5 * np.cos(np.linspace(0, 2 * np.pi, 200)), 1.5 + 1.5 * np.sin(np.linspace(0, 2 * np.pi, 200))], "circle 0.2 m/s")):
+        a.plot(p[:, 1], p[:, 0], "k--", lw=1, label="path")
+        a.plot(r["y"], r["x"], lw=1, label="true")
+        if "y_meas" in r:
+            a.plot(r["y_meas"], r["x_meas"], lw=0.8, label="dead reckoning")
+        a.set_xlabel("y east (m)")
+        a.set_ylabel("x north (m)")
+        a.axis("equal")
+        a.grid(True)
+        a.legend()
+        a.set_title(ttl)
+    savefig(fig, "e10_tank_paths.png")
+    w("Figure: `e10_tank_paths.png`.")
+    w()
+
+
 def main():
     w("# fathom vs thesis: the chapter-5 experiments")
     w()
@@ -480,8 +541,11 @@ def main():
         e9()
     except Exception as ex:
         w(f"ERROR while evaluating E9: {ex!r}")
-    w("## E10 — real-tank paths (§6.2): NOT DONE (no world yet).")
-    w()
+    try:
+        e10()
+    except Exception as ex:
+        w(f"ERROR while evaluating E10: {ex!r}")
+        w()
     w("## Summary of the claims")
     w()
     w("| exp | claim | in fathom | measured |")

@@ -20,5 +20,5 @@ for wf in "$DIR"/*.world; do
   fi
 done
 echo "$((n - fail)) of $n thesis worlds ran"
-[ $n -ge 26 ] || { echo "expected at least 26 worlds, found $n"; exit 1; }
+[ $n -ge 28 ] || { echo "expected at least 28 worlds, found $n"; exit 1; }
 [ $fail -eq 0 ]
