@@ -64,6 +64,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "../path_common/guidance_state.h"
 #include "../path_common/path.h"
 
 namespace fathom::aguiar {
@@ -80,19 +81,8 @@ struct Gains {
   Shaping shaping = Shaping::kLinear;
 };
 
-// Measured vehicle: NED position, yaw, body (u, v), yaw rate r.
-struct Vehicle {
-  Vec2 p = Vec2::Zero();
-  double yaw = 0.0;
-  Vec2 nu = Vec2::Zero();
-  double r = 0.0;
-};
-
-// The path at the virtual target: p_d, p_d', p_d''; v_d, v_d_dot; gamma_dot.
-struct Target {
-  Vec2 pd = Vec2::Zero(), pd1 = Vec2(1.0, 0.0), pd2 = Vec2::Zero();
-  double vd = 0.0, vd_dot = 0.0, gamma_dot = 0.0;
-};
+using Vehicle = path::PlanarVehicle;
+using Target = path::TargetPoint;
 
 struct Output {
   double u = 0.0, r = 0.0, gamma_ddot = 0.0;

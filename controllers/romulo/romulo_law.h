@@ -58,6 +58,7 @@
 #include <cmath>
 #include <limits>
 
+#include "../path_common/guidance_state.h"
 #include "../path_common/path.h"
 
 namespace fathom::romulo {
@@ -71,17 +72,8 @@ struct Gains {
   double max_speed = std::numeric_limits<double>::infinity();
 };
 
-struct Vehicle {
-  Vec2 p = Vec2::Zero();
-  double yaw = 0.0;
-  Vec2 nu = Vec2::Zero();  // (u, v)
-  double r = 0.0;
-};
-
-struct Target {
-  Vec2 pd = Vec2::Zero(), pd1 = Vec2(1.0, 0.0), pd2 = Vec2::Zero();
-  double vd = 0.0, vd_dot = 0.0, gamma_dot = 0.0;
-};
+using Vehicle = path::PlanarVehicle;
+using Target = path::TargetPoint;
 
 struct Output {
   double u = 0.0, v = 0.0, gamma_ddot = 0.0;
