@@ -7,6 +7,7 @@ cd "$(dirname "$0")/.."
 
 packages=(
   build-essential cmake pkg-config git
+  python3                # test scripts (standard library only)
   libbullet-dev          # Bullet, double precision (bullet-float64)
   liburdfdom-dev         # URDF parser
   libtinyxml2-dev        # world files, <gazebo> blocks

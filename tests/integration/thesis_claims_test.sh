@@ -18,7 +18,8 @@ e7_star_u0p3_smc e7_star_u0p3_pid e7_star_u1p0_smc e7_star_u1p0_pid
 e8_circle_u0p3_smc e8_circle_u0p3_pid e8_circle_u1p0_smc e8_circle_u1p0_pid
 e9_saturation_static e9_saturation_qp"
 for n in $names; do echo "$n"; done | xargs -P "$(nproc)" -I{} "$fathom" run "$worlds/{}.world" --out "$tmp/{}" --quiet
-python3 - "$tmp" <<'PY'
+PY=/usr/bin/python3; [ -x "$PY" ] || PY=python3
+"$PY" - "$tmp" <<'PY'
 import csv, json, math, sys
 runs = sys.argv[1]
 fail = []
