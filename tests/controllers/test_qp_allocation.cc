@@ -19,6 +19,7 @@
 #include "controllers/allocation_common/configuration_matrix.h"
 #include "controllers/allocation_common/pseudo_inverse.h"
 #include "sim/error.h"
+#include "allocation_world.h"
 #include "support/world_fixture.h"
 
 namespace fathom {
@@ -481,22 +482,9 @@ TEST(QpAllocator, RefusesBadWeightsAndLimits) {
 
 std::string World(const std::string& wrench, const std::string& allocator, const std::string& thrusters_extra = "",
                   double duration = 1.0, const std::string& vehicle_extra = "") {
-  return R"(<world name="qp"><physics step="0.001" duration=")" + std::to_string(duration) + R"("/>
-    <vehicle name="rov" model="@MODELS@/bluerov2_heavy/bluerov2_heavy.urdf" )" + vehicle_extra + R"(>
-      <pose xyz="0 0 5" rpy="0 0 0"/>
-      <plugin file="thrusters" command="thrust" )" + thrusters_extra + R"(/>
-      <plugin file="scripted_wrench"><constant wrench=")" + wrench + R"("/></plugin>
-      )" + allocator + R"(
-    </vehicle></world>)";
+  return testing::AllocationWorld(wrench, allocator, thrusters_extra, duration, vehicle_extra);
 }
-
-VectorXd Signal(const Simulation& sim, const std::string& name, int n) {
-  const double* p = sim.signal(0, name);
-  EXPECT_NE(p, nullptr) << name;
-  VectorXd v(n);
-  for (int i = 0; i < n; ++i) v[i] = p ? p[i] : NAN;
-  return v;
-}
+using testing::BusVector;
 
 TEST(QpAllocationPlugin, FeasibleWrenchArrivesAsTheQpPredicts) {
   const Thrusters& b = BlueRov();
@@ -510,15 +498,15 @@ TEST(QpAllocationPlugin, FeasibleWrenchArrivesAsTheQpPredicts) {
                                                R"(dynamics="zero_order")", 0.05));
   int steps = 0;
   while (w.sim->Step()) {
-    const VectorXd wrench = Signal(*w.sim, FATHOM_SIG_WRENCH, 6);
-    const VectorXd f = Signal(*w.sim, "thruster_thrust", 8);
+    const VectorXd wrench = BusVector(*w.sim, FATHOM_SIG_WRENCH, 6);
+    const VectorXd f = BusVector(*w.sim, "thruster_thrust", 8);
     ASSERT_LE((f - f_expected).cwiseAbs().maxCoeff(), 1e-9) << "t " << w.sim->time();
     ASSERT_LE((wrench - b.T * f_expected).cwiseAbs().maxCoeff(), 1e-9);
     // Finite Q leaves the slack of the closed form: 1/20 of a N m in yaw here.
     ++steps;
   }
   EXPECT_EQ(steps, 50);
-  const VectorXd wrench = Signal(*w.sim, FATHOM_SIG_WRENCH, 6);
+  const VectorXd wrench = BusVector(*w.sim, FATHOM_SIG_WRENCH, 6);
   EXPECT_LE((wrench - tau).head(3).cwiseAbs().maxCoeff(), 0.05);
   const auto& m = w.sim->metrics().at("rov").at("qp_allocation");
   EXPECT_EQ(m.at("sat_time_any"), 0.0);
@@ -533,11 +521,11 @@ TEST(QpAllocationPlugin, InfeasibleWrenchSaturatesWithinLimitsAndQ1KeepsSurge) {
       World("60 0 0 0 0 10", R"(<plugin file="qp_allocation" rows="X Y N"><Q>2000 200 200 200 200 20</Q></plugin>)",
             R"(dynamics="zero_order")", 0.2, R"(mode="planar")"));
   while (w.sim->Step()) {
-    const VectorXd f = Signal(*w.sim, "thruster_thrust", 8);
+    const VectorXd f = BusVector(*w.sim, "thruster_thrust", 8);
     ASSERT_TRUE(((f.array() >= b.lo.array() - 1e-9) && (f.array() <= b.hi.array() + 1e-9)).all());
     ASSERT_EQ(f.tail(4).cwiseAbs().maxCoeff(), 0.0);  // the vertical thrusters have no X Y N effect
   }
-  const VectorXd wrench = Signal(*w.sim, FATHOM_SIG_WRENCH, 6);
+  const VectorXd wrench = BusVector(*w.sim, FATHOM_SIG_WRENCH, 6);
   EXPECT_NEAR(wrench[0], 60.0, 0.001 * 60.0);  // surge kept
   EXPECT_LT(wrench[5], 0.5 * 10.0);             // yaw gives way
   const auto& m = w.sim->metrics().at("rov").at("qp_allocation");

@@ -20,6 +20,7 @@
 #include "controllers/smc_common/reference_rates.h"
 #include "controllers/smc_common/switching.h"
 #include "controllers/smc_improved/smc_improved_law.h"
+#include "support/log_table.h"
 #include "support/world_fixture.h"
 
 namespace fathom {
@@ -36,32 +37,8 @@ constexpr double kPi = 3.14159265358979323846;
 
 // ---------------------------------------------------------------- helpers
 
-struct Log {
-  std::vector<std::string> names;
-  std::vector<std::vector<double>> rows;
-  int Index(const std::string& n) const {
-    for (size_t i = 0; i < names.size(); ++i)
-      if (names[i] == n) return static_cast<int>(i);
-    return -1;
-  }
-  bool Has(const std::string& n) const { return Index(n) >= 0; }
-  // The column `n` for rows with from <= t < to.
-  std::vector<double> Col(const std::string& n, double from = -1e300, double to = 1e300) const {
-    const int i = Index(n);
-    EXPECT_GE(i, 0) << "no log column " << n;
-    std::vector<double> out;
-    if (i < 0) return out;
-    for (const auto& r : rows)
-      if (r[0] >= from - 1e-9 && r[0] < to - 1e-9) out.push_back(r[i]);
-    return out;
-  }
-};
-
-double MaxAbs(const std::vector<double>& v) {
-  double m = 0.0;
-  for (double x : v) m = std::max(m, std::fabs(x));
-  return m;
-}
+using Log = testing::LogTable;
+using testing::MaxAbs;
 double Mean(const std::vector<double>& v) {
   double s = 0.0;
   for (double x : v) s += x;
@@ -75,21 +52,6 @@ struct Result {
   std::map<std::string, double> metrics;  // of the plugin named `plugin`
 };
 
-Log ReadCsv(const std::string& path) {
-  Log log;
-  std::ifstream in(path);
-  std::string line;
-  if (!std::getline(in, line)) return log;
-  std::stringstream h(line);
-  for (std::string c; std::getline(h, c, ',');) log.names.push_back(c);
-  while (std::getline(in, line)) {
-    std::vector<double> row;
-    std::stringstream s(line);
-    for (std::string c; std::getline(s, c, ',');) row.push_back(std::strtod(c.c_str(), nullptr));
-    log.rows.push_back(row);
-  }
-  return log;
-}
 
 Result RunWorldLog(const std::string& xml, const std::string& vehicle = "m", const std::string& plugin = "smc_improved") {
   testing::Built b = testing::BuildWorld(xml);
@@ -98,7 +60,7 @@ Result RunWorldLog(const std::string& xml, const std::string& vehicle = "m", con
   b.sim->Run();
   b.sim->FlushLogs();
   Result r;
-  r.log = ReadCsv(dir + "/" + vehicle + ".csv");
+  r.log = testing::ReadLogCsv(dir + "/" + vehicle + ".csv");
   std::error_code ec;
   std::filesystem::remove_all(dir, ec);
   const auto& m = b.sim->metrics();

@@ -16,6 +16,7 @@
 #include "controllers/smc_common/model3dof.h"
 #include "controllers/smc_common/switching.h"
 #include "controllers/smc_simple/smc_simple_law.h"
+#include "support/log_table.h"
 #include "support/world_fixture.h"
 
 namespace fathom {
@@ -30,52 +31,14 @@ using smc::Switching;
 
 // ---------------------------------------------------------------- helpers
 
-struct Log {
-  std::vector<std::string> names;
-  std::vector<std::vector<double>> rows;
-  int Index(const std::string& n) const {
-    for (size_t i = 0; i < names.size(); ++i)
-      if (names[i] == n) return static_cast<int>(i);
-    return -1;
-  }
-  bool Has(const std::string& n) const { return Index(n) >= 0; }
-  std::vector<double> Col(const std::string& n, double from = -1e300) const {
-    const int i = Index(n);
-    EXPECT_GE(i, 0) << "no log column " << n;
-    std::vector<double> out;
-    if (i < 0) return out;
-    for (const auto& r : rows)
-      if (r[0] >= from - 1e-9) out.push_back(r[i]);
-    return out;
-  }
-};
-
-double MaxAbs(const std::vector<double>& v) {
-  double m = 0.0;
-  for (double x : v) m = std::max(m, std::fabs(x));
-  return m;
-}
+using Log = testing::LogTable;
+using testing::MaxAbs;
 
 struct Result {
   Log log;
   std::map<std::string, double> metrics;
 };
 
-Log ReadCsv(const std::string& path) {
-  Log log;
-  std::ifstream in(path);
-  std::string line;
-  if (!std::getline(in, line)) return log;
-  std::stringstream h(line);
-  for (std::string c; std::getline(h, c, ',');) log.names.push_back(c);
-  while (std::getline(in, line)) {
-    std::vector<double> row;
-    std::stringstream s(line);
-    for (std::string c; std::getline(s, c, ',');) row.push_back(std::strtod(c.c_str(), nullptr));
-    log.rows.push_back(row);
-  }
-  return log;
-}
 
 Result RunWorldLog(const std::string& xml, const std::string& plugin) {
   testing::Built b = testing::BuildWorld(xml);
@@ -84,7 +47,7 @@ Result RunWorldLog(const std::string& xml, const std::string& plugin) {
   b.sim->Run();
   b.sim->FlushLogs();
   Result r;
-  r.log = ReadCsv(dir + "/m.csv");
+  r.log = testing::ReadLogCsv(dir + "/m.csv");
   std::error_code ec;
   std::filesystem::remove_all(dir, ec);
   const auto& m = b.sim->metrics();

@@ -15,6 +15,7 @@
 
 #include "controllers/allocation_common/configuration_matrix.h"
 #include "sim/error.h"
+#include "allocation_world.h"
 #include "support/world_fixture.h"
 
 namespace fathom {
@@ -296,22 +297,9 @@ TEST(StaticAllocator, BlueRovIdentitiesInsideAndOutsideTheLimits) {
 
 std::string World(const std::string& wrench, const std::string& allocator, const std::string& thrusters_extra = "",
                   double duration = 0.05, const std::string& vehicle_extra = "") {
-  return R"(<world name="static"><physics step="0.001" duration=")" + std::to_string(duration) + R"("/>
-    <vehicle name="rov" model="@MODELS@/bluerov2_heavy/bluerov2_heavy.urdf" )" + vehicle_extra + R"(>
-      <pose xyz="0 0 5" rpy="0 0 0"/>
-      <plugin file="thrusters" command="thrust" )" + thrusters_extra + R"(/>
-      <plugin file="scripted_wrench"><constant wrench=")" + wrench + R"("/></plugin>
-      )" + allocator + R"(
-    </vehicle></world>)";
+  return testing::AllocationWorld(wrench, allocator, thrusters_extra, duration, vehicle_extra);
 }
-
-VectorXd Signal(const Simulation& sim, const std::string& name, int n) {
-  const double* p = sim.signal(0, name);
-  EXPECT_NE(p, nullptr) << name;
-  VectorXd v(n);
-  for (int i = 0; i < n; ++i) v[i] = p ? p[i] : NAN;
-  return v;
-}
+using testing::BusVector;
 
 const VectorXd kFeasibleTau = Vec({20, -10, 15, 0.5, -0.8, 1.2});
 
@@ -324,9 +312,9 @@ TEST(StaticAllocationPlugin, TheWrenchReachingTheVehicleIsTau) {
   int steps = 0;
   while (w.sim->Step()) {
     // No environment plugins: "wrench" is exactly what the thrusters put on the body.
-    const VectorXd wrench = Signal(*w.sim, FATHOM_SIG_WRENCH, 6);
+    const VectorXd wrench = BusVector(*w.sim, FATHOM_SIG_WRENCH, 6);
     ASSERT_LE((wrench - kFeasibleTau).cwiseAbs().maxCoeff(), 1e-9) << "t " << w.sim->time();
-    ASSERT_LE((Signal(*w.sim, "thruster_thrust", 8) - f_expected).cwiseAbs().maxCoeff(), 1e-9);
+    ASSERT_LE((BusVector(*w.sim, "thruster_thrust", 8) - f_expected).cwiseAbs().maxCoeff(), 1e-9);
     ++steps;
   }
   EXPECT_EQ(steps, 50);
@@ -343,12 +331,12 @@ TEST(StaticAllocationPlugin, FirstOrderThrustersSettleOnTau) {
       World("20 -10 15 0.5 -0.8 1.2", R"(<plugin file="static_allocation"/>)", "", 4.0));
   VectorXd at_tau_c;
   while (w.sim->Step()) {
-    if (std::fabs(w.sim->time() - 0.201) < 1e-9) at_tau_c = Signal(*w.sim, FATHOM_SIG_WRENCH, 6);
+    if (std::fabs(w.sim->time() - 0.201) < 1e-9) at_tau_c = BusVector(*w.sim, FATHOM_SIG_WRENCH, 6);
   }
   ASSERT_EQ(at_tau_c.size(), 6);
   const double share = std::pow(1.0 - std::exp(-1.0), 2.0);
   EXPECT_LE((at_tau_c - share * kFeasibleTau).cwiseAbs().maxCoeff(), 1e-9);
-  const VectorXd wrench = Signal(*w.sim, FATHOM_SIG_WRENCH, 6);
+  const VectorXd wrench = BusVector(*w.sim, FATHOM_SIG_WRENCH, 6);
   EXPECT_LE((wrench - kFeasibleTau).cwiseAbs().maxCoeff(), 1e-6);  // 20 time constants
 }
 
@@ -361,9 +349,9 @@ TEST(StaticAllocationPlugin, ScaleKeepsTheWrenchDirectionWhenSaturated) {
   testing::Built w = testing::BuildWorld(
       World("60 20 0 0 0 10", R"(<plugin file="static_allocation" saturation="scale"/>)", R"(dynamics="zero_order")"));
   while (w.sim->Step()) {
-    const VectorXd f = Signal(*w.sim, "thruster_thrust", 8);
+    const VectorXd f = BusVector(*w.sim, "thruster_thrust", 8);
     ASSERT_TRUE(((f.array() >= b.lo.array() - 1e-9) && (f.array() <= b.hi.array() + 1e-9)).all());
-    ASSERT_LE((Signal(*w.sim, FATHOM_SIG_WRENCH, 6) - tau / load).cwiseAbs().maxCoeff(), 1e-9);
+    ASSERT_LE((BusVector(*w.sim, FATHOM_SIG_WRENCH, 6) - tau / load).cwiseAbs().maxCoeff(), 1e-9);
   }
   const auto& m = w.sim->metrics().at("rov").at("static_allocation");
   EXPECT_NEAR(m.at("min_alloc_scale"), 1.0 / load, 1e-12);
@@ -388,11 +376,11 @@ TEST(StaticAllocationPlugin, ClipSaturatesEachThrusterAlone) {
   testing::Built w = testing::BuildWorld(
       World("60 20 0 0 0 10", R"(<plugin file="static_allocation" saturation="clip"/>)", R"(dynamics="zero_order")"));
   while (w.sim->Step()) {
-    ASSERT_LE((Signal(*w.sim, "thruster_thrust", 8) - f_clip).cwiseAbs().maxCoeff(), 1e-9);
-    ASSERT_LE((Signal(*w.sim, FATHOM_SIG_WRENCH, 6) - b.T * f_clip).cwiseAbs().maxCoeff(), 1e-9);
+    ASSERT_LE((BusVector(*w.sim, "thruster_thrust", 8) - f_clip).cwiseAbs().maxCoeff(), 1e-9);
+    ASSERT_LE((BusVector(*w.sim, FATHOM_SIG_WRENCH, 6) - b.T * f_clip).cwiseAbs().maxCoeff(), 1e-9);
   }
   // Clipping turns the wrench: it is no longer parallel to tau.
-  const VectorXd wrench = Signal(*w.sim, FATHOM_SIG_WRENCH, 6);
+  const VectorXd wrench = BusVector(*w.sim, FATHOM_SIG_WRENCH, 6);
   const double cosine = wrench.dot(tau) / (wrench.norm() * tau.norm());
   EXPECT_LT(cosine, 0.999);
 }
@@ -405,10 +393,10 @@ TEST(StaticAllocationPlugin, Planar3DofAllocatesXYNOnly) {
   testing::Built w = testing::BuildWorld(World("20 5 0 0 0 1", R"(<plugin file="static_allocation" rows="X Y N"/>)",
                                                R"(dynamics="zero_order")", 0.05, R"(mode="planar")"));
   while (w.sim->Step()) {
-    const VectorXd thrust = Signal(*w.sim, "thruster_thrust", 8);
+    const VectorXd thrust = BusVector(*w.sim, "thruster_thrust", 8);
     ASSERT_LE((thrust - f).cwiseAbs().maxCoeff(), 1e-9);
     ASSERT_EQ(thrust.tail(4).cwiseAbs().maxCoeff(), 0.0);
-    const VectorXd wrench = Signal(*w.sim, FATHOM_SIG_WRENCH, 6);
+    const VectorXd wrench = BusVector(*w.sim, FATHOM_SIG_WRENCH, 6);
     ASSERT_LE(std::fabs(wrench[0] - 20.0) + std::fabs(wrench[1] - 5.0) + std::fabs(wrench[5] - 1.0), 1e-9);
   }
   const std::vector<std::string> cols = w.sim->log_columns(0);
@@ -483,7 +471,7 @@ TEST(StaticAllocationPlugin, WeightsShiftTheLoad) {
                                                  R"(dynamics="zero_order")"));
   while (sim.sim->Step()) {
   }
-  const VectorXd thrust = Signal(*sim.sim, "thruster_thrust", 8);
+  const VectorXd thrust = BusVector(*sim.sim, "thruster_thrust", 8);
   EXPECT_LE((thrust - f).cwiseAbs().maxCoeff(), 1e-9);
   EXPECT_LE((b.T * thrust - Vec({0, 0, -20, 0, 0, 0})).cwiseAbs().maxCoeff(), 1e-9);
   EXPECT_LT(thrust[4], 5.0 - 0.5);  // unweighted, each vertical gives 5 N
