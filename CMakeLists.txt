@@ -86,6 +86,7 @@ endforeach()
 # --- The CLI.
 add_executable(fathom
   app/args.cc
+  app/identify_command.cc
   app/main.cc
   app/plugins_command.cc
   app/render_command.cc
@@ -118,6 +119,8 @@ if(FATHOM_BUILD_TESTS)
 endif()
 # Headless rendering: the fathom_render library (the fathom CLI links it), its tests.
 add_subdirectory(render)
+# System identification: the fathom_sysid library (`fathom identify`), its tests.
+add_subdirectory(sysid)
 if(FATHOM_BUILD_BENCH)
   add_subdirectory(bench)
 endif()

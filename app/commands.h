@@ -10,6 +10,7 @@ namespace fathom {
 int RunCommand(const std::vector<std::string>& args);
 int RenderCommand(const std::vector<std::string>& args);
 int PluginsCommand(const std::vector<std::string>& args);
+int IdentifyCommand(const std::vector<std::string>& args);
 
 }  // namespace fathom
 

@@ -105,7 +105,7 @@ RunSetup PrepareRun(const ParsedArgs& a, const std::string& command) {
   return r;
 }
 
-void PrepareRunDirectory(const fs::path& dir, bool force) {
+void PrepareRunDirectory(const fs::path& dir, bool force, const std::string& marker) {
   std::error_code ec;
   if (fs::exists(dir)) {
     if (!fs::is_directory(dir)) throw InputError(dir.string() + ": exists and is not a directory");
@@ -115,9 +115,9 @@ void PrepareRunDirectory(const fs::path& dir, bool force) {
                        " exists already: pass --force to replace it, or --out to write elsewhere");
     if (!empty) {
       // Replace only what looks like a fathom run, never an arbitrary folder.
-      if (!fs::exists(dir / "summary.json"))
-        throw InputError("run directory " + dir.string() +
-                         " is not empty and holds no summary.json: refusing to replace it even with --force");
+      if (!fs::exists(dir / marker))
+        throw InputError("output directory " + dir.string() + " is not empty and holds no " + marker +
+                         ": refusing to replace it even with --force");
       fs::remove_all(dir, ec);
       if (ec) throw InputError(dir.string() + ": cannot remove: " + ec.message());
     }

@@ -31,7 +31,9 @@ RunSetup PrepareRun(const ParsedArgs& a, const std::string& command);
 
 // Creates the run directory; with `force`, replaces an earlier run there (one
 // holding a summary.json), never any other folder. Throws InputError.
-void PrepareRunDirectory(const std::filesystem::path& dir, bool force);
+// `marker` is the file that identifies such a directory (fathom run writes
+// summary.json, fathom identify identified.json).
+void PrepareRunDirectory(const std::filesystem::path& dir, bool force, const std::string& marker = "summary.json");
 
 // Runs `sim` to its end with the progress line (unless quiet or stderr is not a
 // terminal), calling `after_step` after every physics step when given, then

@@ -2,7 +2,8 @@
 //
 // The thrusters are read by the thrusters plugin itself, configured in a
 // one-vehicle world exactly as <plugin file="thrusters" command="thrust"/>
-// would be, so what is printed is what an allocator receives: positions and
+// would be (sysid::ReadThrusterLayout, which `fathom identify` shares), so
+// what is printed is what an allocator receives: positions and
 // force directions (body FRD), thrust limits (the curve at -/+max_rpm), and
 // T = [d_i ; r_i x d_i] from controllers/allocation_common.
 #include "app/vehicle_command.h"
@@ -15,6 +16,7 @@
 #include <map>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "app/args.h"
@@ -23,30 +25,13 @@
 #include "controllers/allocation_common/pseudo_inverse.h"
 #include "sim/error.h"
 #include "sim/frames.h"
-#include "sim/plugin_loader.h"
-#include "sim/simulation.h"
 #include "sim/vehicle_model.h"
-#include "sim/world_loader.h"
+#include "sysid/thruster_wrench.h"
 
 namespace fathom {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string XmlEscape(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      case '\'': out += "&apos;"; break;
-      default: out += c;
-    }
-  }
-  return out;
-}
 
 std::string Format(const char* fmt, double v) {
   if (std::fabs(v) < 5e-13) v = 0.0;  // no "-0.0000"
@@ -69,50 +54,6 @@ std::string JointAt(const VehicleModel& model, const Eigen::Vector3d& p, const E
     if ((lp - p).norm() < 1e-9 && (la - d).norm() < 1e-9) return link.parent_joint;
   }
   return "?";
-}
-
-struct Thrusters {
-  int n = 0;
-  std::vector<double> geometry, limits;
-};
-
-// Configures the thrusters plugin on `model_path` and reads what it publishes.
-Thrusters ReadThrusters(const std::string& model_path, const std::vector<std::pair<std::string, std::string>>& extra) {
-  std::string attrs;
-  for (const auto& [k, v] : extra) attrs += " " + k + "=\"" + XmlEscape(v) + "\"";
-  const std::string xml = "<world name=\"vehicle\">\n<physics step=\"0.001\" duration=\"0.001\"/>\n"
-                          "<vehicle name=\"v\" model=\"" + XmlEscape(model_path) + "\">\n"
-                          "<plugin file=\"thrusters\" command=\"thrust\"" + attrs + "/>\n</vehicle>\n</world>\n";
-  // Relative paths given with --thrusters (a thrust table) resolve against the working directory.
-  const std::string pseudo_path = (fs::current_path() / "fathom-vehicle.world").string();
-  PluginLoader loader;
-  Thrusters t;
-  try {
-    Simulation sim(LoadWorldString(xml, pseudo_path), &loader);
-    for (const std::string& c : sim.log_columns(0))
-      if (c.rfind("thrust_", 0) == 0) ++t.n;
-    const double* g = sim.signal(0, "thruster_geometry");
-    const double* l = sim.signal(0, "thruster_limits");
-    if (t.n == 0 || !g || !l) throw InputError(model_path + ": the thrusters plugin published no thrusters");
-    t.geometry.assign(g, g + 6 * t.n);
-    t.limits.assign(l, l + 2 * t.n);
-  } catch (const InputError& e) {
-    std::string msg = e.what();
-    // The synthetic world's name means nothing to the user.
-    const std::string prefix = pseudo_path + ":";
-    for (size_t pos; (pos = msg.find(prefix)) != std::string::npos;) {
-      size_t end = msg.find(": ", pos + prefix.size());
-      msg.erase(pos, end == std::string::npos ? prefix.size() : end + 2 - pos);
-    }
-    const std::string label = "plugin 'thrusters' of vehicle 'v'";
-    for (size_t pos; (pos = msg.find(label)) != std::string::npos;) msg.replace(pos, label.size(), "the thrusters plugin");
-    if (msg.find("no thrusters:") != std::string::npos)
-      throw InputError(model_path + ": no thrusters: the URDF has no fathom::Thrusters block (<gazebo><plugin "
-                       "filename=\"fathom-thrusters\"> listing <thruster joint=\"..\"/>) and no gz-sim Thruster "
-                       "blocks (docs/plugins/thrusters.md)");
-    throw InputError("reading the thrusters of " + model_path + ": " + msg);
-  }
-  return t;
 }
 
 const char* kUsage =
@@ -139,7 +80,8 @@ int VehicleCommand(const std::vector<std::string>& argv) {
     throw InputError(std::string(a.positionals.empty() ? "missing" : "more than one") +
                      " MODEL: usage: fathom vehicle MODEL [--rows ROWS] [--thrusters KEY=VALUE ...]");
   const std::string model_path = fs::absolute(a.positionals[0]).lexically_normal().string();
-  std::vector<std::pair<std::string, std::string>> extra;
+  // The plugin as an allocator's thrusters plugin: commands in newtons.
+  std::vector<std::pair<std::string, std::string>> params = {{"command", "thrust"}};
   if (a.Has("thrusters"))
     for (const std::string& kv : a.values.at("thrusters")) {
       const size_t eq = kv.find('=');
@@ -150,7 +92,7 @@ int VehicleCommand(const std::vector<std::string>& argv) {
         throw InputError("--thrusters command=...: allocators need command=\"thrust\"; the limits are printed in N");
       if (key.find_first_not_of("abcdefghijklmnopqrstuvwxyz_") != std::string::npos)
         throw InputError("--thrusters: '" + key + "' is not a thrusters-plugin parameter name");
-      extra.emplace_back(key, kv.substr(eq + 1));
+      params.emplace_back(key, kv.substr(eq + 1));
     }
   std::vector<int> rows;
   if (a.Has("rows")) {
@@ -162,8 +104,8 @@ int VehicleCommand(const std::vector<std::string>& argv) {
   }
 
   const VehicleModel model = LoadVehicleModel(model_path);
-  const Thrusters th = ReadThrusters(model_path, extra);
-  const int n = th.n;
+  const sysid::ThrusterLayout th = sysid::ReadThrusterLayout(model_path, params);
+  const int n = th.count;
   const allocation::Matrix6Xd T = allocation::ConfigurationFromGeometry(th.geometry.data(), n);
 
   std::ostringstream out;

@@ -12,6 +12,7 @@ add_library(fathom_render STATIC
   gl_context.cc
   gl_program.cc
   mission_renderer.cc
+  plot.cc
   png_io.cc
   scene.cc
   text_overlay.cc
@@ -30,7 +31,7 @@ if(FATHOM_BUILD_TESTS)
   # fathom_test() comes from tests/CMakeLists.txt; GTest's imported targets are per directory.
   find_package(GTest REQUIRED)
   include(GoogleTest)
-  foreach(t camera render_scene render_world render_cli)
+  foreach(t camera render_scene render_world render_cli plot)
     if(EXISTS "${CMAKE_SOURCE_DIR}/tests/render/test_${t}.cc")
       fathom_test(test_${t} ${CMAKE_SOURCE_DIR}/tests/render/test_${t}.cc)
       target_link_libraries(test_${t} PRIVATE fathom_render)

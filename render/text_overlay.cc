@@ -1,7 +1,7 @@
 #include "render/text_overlay.h"
 
+// The one copy of stb_truetype's implementation in fathom_render (plot.cc uses it too).
 #define STB_TRUETYPE_IMPLEMENTATION
-#define STBTT_STATIC
 #include <stb/stb_truetype.h>
 
 #include <cstdlib>

@@ -17,7 +17,8 @@ packages=(
   libgtest-dev libgmock-dev
   libbenchmark-dev
   libosmesa6-dev libgl-dev libpng-dev   # headless rendering (software OpenGL)
-  libstb-dev fonts-dejavu-core          # overlay text
+  libstb-dev fonts-dejavu-core          # overlay text, plots
+  libceres-dev                          # fathom identify (system identification)
 )
 
 missing=()

@@ -106,6 +106,23 @@ void RigidBody::MakePlanar() {
   // Bullet's factors are world-frame: no vertical motion, rotation about the vertical only.
   body_->setLinearFactor(btVector3(1, 1, 0));
   body_->setAngularFactor(btVector3(0, 0, 1));
+  planar_ = true;
+  planar_height_ = (Eg(body_->getWorldTransform()) * T_com_base_).translation().z();
+}
+
+void RigidBody::ProjectPlanar() {
+  if (!planar_) return;
+  const Eigen::Isometry3d T_w_base = Eg(body_->getWorldTransform()) * T_com_base_;
+  const Eigen::Matrix3d R = T_w_base.linear();
+  const double yaw = std::atan2(R(1, 0), R(0, 0));  // heading of base x in the ENU plane
+  Eigen::Isometry3d level = Eigen::Isometry3d::Identity();
+  level.linear() = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  level.translation() = Eigen::Vector3d(T_w_base.translation().x(), T_w_base.translation().y(), planar_height_);
+  body_->setWorldTransform(Bt(level * T_com_base_.inverse()));
+  body_->updateInertiaTensor();
+  const btVector3 v = body_->getLinearVelocity(), w = body_->getAngularVelocity();
+  body_->setLinearVelocity(btVector3(v.x(), v.y(), 0));
+  body_->setAngularVelocity(btVector3(0, 0, w.z()));
 }
 
 RigidBody::~RigidBody() { world_->removeRigidBody(body_.get()); }

@@ -48,6 +48,13 @@ class RigidBody {
 
   // Constrain to surge, sway and yaw (world horizontal plane) for the planar mode.
   void MakePlanar();
+  // Planar mode, after each Bullet step: puts the base frame back on its plane
+  // (height and level attitude of MakePlanar's time) and removes the
+  // out-of-plane velocities. Bullet's linear and angular factors alone are not
+  // enough: with a yawed, anisotropic inertia its world inverse inertia couples
+  // a yaw torque into roll and pitch rates once the body is tilted by round-off,
+  // and that tilt grows exponentially (1e-13 rad to 0.3 rad in 170 s for MEDUSA).
+  void ProjectPlanar();
 
   double mass() const { return mass_; }
   const Eigen::Vector3d& cog_frd() const { return r_g_frd_; }
@@ -60,6 +67,8 @@ class RigidBody {
   std::unique_ptr<btCompoundShape> compound_;
   std::unique_ptr<btRigidBody> body_;
   Eigen::Isometry3d T_com_base_;  // base_link pose in the principal CoM frame
+  bool planar_ = false;
+  double planar_height_ = 0.0;    // base_link z (ENU) held by the planar mode
   double mass_;
   Eigen::Vector3d r_g_frd_;
   Eigen::Matrix3d inertia_cog_frd_;

@@ -625,8 +625,8 @@ bool Simulation::Step() {
   for (auto& v : vehicles_) {
     v->body->ReadState(v->state);
     if (v->spec.planar) {
-      // Bullet's plane constraint holds these to round-off (1e-10 rad over a
-      // minute); the planar state is exactly level at its depth.
+      // ProjectPlanar keeps the body on its plane after every step; the
+      // planar state is exactly level at its depth.
       v->state[FATHOM_Z] = v->spec.xyz[2];
       v->state[FATHOM_ROLL] = v->state[FATHOM_PITCH] = 0.0;
       v->state[FATHOM_W] = v->state[FATHOM_P] = v->state[FATHOM_Q] = 0.0;
@@ -688,6 +688,8 @@ bool Simulation::Step() {
     v->body->ApplyAcceleration(nu_dot, nu);
   }
   physics_->world()->stepSimulation(spec_.step, 0);
+  for (auto& v : vehicles_)
+    if (v->spec.planar) v->body->ProjectPlanar();
   ++step_;
   return true;
 }

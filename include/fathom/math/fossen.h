@@ -124,18 +124,28 @@ inline Matrix6d DiagonalAddedMass(const Vector6d& dot_derivatives) {
 //           [ -S(a1)   -S(a2) ].
 // C is skew-symmetric for every nu, hence nu' C(nu) nu = 0 (it does no work). Use
 // C_RB = CoriolisFromMass(M_RB, nu) and C_A = CoriolisFromMass(M_A, nu_r).
-inline Matrix6d CoriolisFromMass(const Matrix6d& M, const Vector6d& nu) {
-  const Matrix6d ms = 0.5 * (M + M.transpose());
-  const Eigen::Vector3d nu1 = nu.head<3>();
-  const Eigen::Vector3d nu2 = nu.tail<3>();
-  const Eigen::Vector3d a1 = ms.topLeftCorner<3, 3>() * nu1 + ms.topRightCorner<3, 3>() * nu2;
-  const Eigen::Vector3d a2 =
-      ms.bottomLeftCorner<3, 3>() * nu1 + ms.bottomRightCorner<3, 3>() * nu2;
-  Matrix6d c = Matrix6d::Zero();
-  c.topRightCorner<3, 3>() = -Skew(a1);
-  c.bottomLeftCorner<3, 3>() = -Skew(a1);
-  c.bottomRightCorner<3, 3>() = -Skew(a2);
+template <typename Scalar>
+Eigen::Matrix<Scalar, 6, 6> CoriolisFromMassT(const Eigen::Matrix<Scalar, 6, 6>& M,
+                                              const Eigen::Matrix<Scalar, 6, 1>& nu) {
+  using Vec3 = Eigen::Matrix<Scalar, 3, 1>;
+  const Eigen::Matrix<Scalar, 6, 6> ms = Scalar(0.5) * (M + M.transpose());
+  const Vec3 nu1 = nu.template head<3>();
+  const Vec3 nu2 = nu.template tail<3>();
+  const Vec3 a1 = ms.template topLeftCorner<3, 3>() * nu1 + ms.template topRightCorner<3, 3>() * nu2;
+  const Vec3 a2 = ms.template bottomLeftCorner<3, 3>() * nu1 + ms.template bottomRightCorner<3, 3>() * nu2;
+  auto skew = [](const Vec3& a) {
+    Eigen::Matrix<Scalar, 3, 3> k;
+    k << Scalar(0), -a.z(), a.y(), a.z(), Scalar(0), -a.x(), -a.y(), a.x(), Scalar(0);
+    return k;
+  };
+  Eigen::Matrix<Scalar, 6, 6> c = Eigen::Matrix<Scalar, 6, 6>::Zero();
+  c.template topRightCorner<3, 3>() = -skew(a1);
+  c.template bottomLeftCorner<3, 3>() = -skew(a1);
+  c.template bottomRightCorner<3, 3>() = -skew(a2);
   return c;
+}
+inline Matrix6d CoriolisFromMass(const Matrix6d& M, const Vector6d& nu) {
+  return CoriolisFromMassT<double>(M, nu);
 }
 
 // Linear hydrodynamic damping force, tau_lin = D_lin nu_r [N, N m], where D_lin holds
@@ -180,12 +190,17 @@ inline Matrix6x36d DiagonalQuadratic(const Vector6d& Xuu_Yvv_Zww_Kpp_Mqq_Nrr) {
 // the LEFT of the equation of motion, so the generalized force on the body is -g(eta).
 // Example: W = B, r_g = 0, r_b = (0, 0, -h): g(3) = h W cos(pitch) sin(roll) > 0 for
 // roll > 0, i.e. a righting (negative) roll moment -g(3) on the body.
-inline Vector6d Restoring(double W, double B, const Eigen::Vector3d& r_g,
-                          const Eigen::Vector3d& r_b, double roll, double pitch) {
-  const double sphi = std::sin(roll), cphi = std::cos(roll);
-  const double sth = std::sin(pitch), cth = std::cos(pitch);
-  const Eigen::Vector3d wb = W * r_g - B * r_b;  // first moments (x_g W - x_b B, ...)
-  Vector6d g;
+// Templated on the scalar (e.g. ceres::Jet for the identification in sysid/).
+template <typename Scalar>
+Eigen::Matrix<Scalar, 6, 1> RestoringT(const Scalar& W, const Scalar& B, const Eigen::Matrix<Scalar, 3, 1>& r_g,
+                                       const Eigen::Matrix<Scalar, 3, 1>& r_b, const Scalar& roll,
+                                       const Scalar& pitch) {
+  using std::cos;
+  using std::sin;
+  const Scalar sphi = sin(roll), cphi = cos(roll);
+  const Scalar sth = sin(pitch), cth = cos(pitch);
+  const Eigen::Matrix<Scalar, 3, 1> wb = W * r_g - B * r_b;  // first moments (x_g W - x_b B, ...)
+  Eigen::Matrix<Scalar, 6, 1> g;
   g << (W - B) * sth,
        -(W - B) * cth * sphi,
        -(W - B) * cth * cphi,
@@ -193,6 +208,10 @@ inline Vector6d Restoring(double W, double B, const Eigen::Vector3d& r_g,
        wb.z() * sth + wb.x() * cth * cphi,
        -wb.x() * cth * sphi - wb.y() * sth;
   return g;
+}
+inline Vector6d Restoring(double W, double B, const Eigen::Vector3d& r_g,
+                          const Eigen::Vector3d& r_b, double roll, double pitch) {
+  return RestoringT<double>(W, B, r_g, r_b, roll, pitch);
 }
 
 // Parameters of the 6-DOF model, all in body axes about CO (SI).

@@ -1,0 +1,227 @@
+// fathom identify LOG.csv --model MODEL.urdf [options]
+//
+// Identifies added mass and damping (and optionally a thrust gain, buoyancy and
+// centre of buoyancy) from a log, and writes in --out: identified.json, a copy
+// of the model with the values in its gz-sim Hydrodynamics block, report.md
+// and PNG plots of measured and simulated velocities (docs/sysid.md).
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <sstream>
+
+#include "app/args.h"
+#include "app/commands.h"
+#include "app/exit_codes.h"
+#include "app/run_common.h"
+#include "render/plot.h"
+#include "sim/error.h"
+#include "sysid/identify.h"
+#include "sysid/log_data.h"
+#include "sysid/report.h"
+#include "sysid/urdf_writeback.h"
+
+namespace fathom {
+namespace {
+
+namespace fs = std::filesystem;
+using namespace fathom::sysid;
+
+const std::vector<OptionSpec> kOptions = {
+    {"model", true, false, "the vehicle's URDF (rigid body, prior coefficients; the copy written back)"},
+    {"structure", true, false, "decoupled, coupled3 (default; thesis eq. 3.16) or fossen6"},
+    {"dofs", true, false, "fitted DOFs, e.g. u,v,r or all (decoupled only; coupled3 is u,v,r, fossen6 all)"},
+    {"map", true, true, "NAME=COLUMN: the log's column for t, u..r, roll, pitch, tau_X..tau_N, thrust_i, rpm_i"},
+    {"input", true, false, "auto (default), tau, thrust or rpm (per-thruster, converted with the model)"},
+    {"true-state", false, false, "use u, v, ... even when the log has a sensor's u_meas, ..."},
+    {"estimate", true, false, "also estimate: thrust_gain, buoyancy, cob (comma list; the last two fossen6 only)"},
+    {"window", true, false, "multiple-shooting window, s (default 5)"},
+    {"holdout", true, false, "fraction of the log held out at its end for validation (default 0.2)"},
+    {"loss", true, false, "huber (default), cauchy or none"},
+    {"loss-scale", true, false, "robust loss scale in noise sigmas (default 3)"},
+    {"smoothing", true, false, "Savitzky-Golay window of the equation-error start, s (default 0.5)"},
+    {"max-step", true, false, "RK4 sub-step of the window simulations, s (default 0.01)"},
+    {"gravity", true, false, "m/s^2 (default 9.81)"},
+    {"density", true, false, "water density, kg/m^3 (default 1000)"},
+    {"threads", true, false, "Ceres threads (default 1: bit-reproducible)"},
+    {"out", true, false, "output directory (default: identify_<structure> next to the log)"},
+    {"force", false, false, "replace an earlier identify output directory"},
+    {"no-plots", false, false, "skip the PNG plots"},
+    {"quiet", false, false, "no progress line and no summary on stdout"},
+    {"help", false, false, "this help"},
+};
+
+double Number(const ParsedArgs& a, const std::string& key, double def, double lo, double hi) {
+  if (!a.Has(key)) return def;
+  const std::string s = a.Get(key);
+  char* end = nullptr;
+  const double v = std::strtod(s.c_str(), &end);
+  if (end == s.c_str() || *end != '\0' || !(v >= lo && v <= hi)) {
+    std::ostringstream m;
+    m << "--" << key << ": expected a number in [" << lo << ", " << hi << "], got '" << s << "'";
+    throw InputError(m.str());
+  }
+  return v;
+}
+
+void Plot(const std::string& path, const IdentifyResult& r, const std::string& title, double t_from) {
+  static const char* kNames[8] = {"u", "v", "w", "p", "q", "r", "roll", "pitch"};
+  static const char* kUnits[8] = {"m/s", "m/s", "m/s", "rad/s", "rad/s", "rad/s", "rad", "rad"};
+  render::PlotFigure fig;
+  fig.title = title;
+  fig.panel_height = 220;
+  for (const ChannelFit& f : r.channels) {
+    int c = 0;
+    while (f.name != kNames[c]) ++c;
+    render::PlotPanel panel;
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "%s: NRMSE %.2f %% held out, %.2f %% fitted", kNames[c], 100 * f.nrmse_holdout,
+                  100 * f.nrmse_fit);
+    panel.title = buf;
+    panel.x_label = "t [s]";
+    panel.y_label = std::string(kNames[c]) + " [" + kUnits[c] + "]";
+    render::PlotSeries meas{"measured", {}, {}, 0x7f7f7f, false, 1.0};
+    render::PlotSeries sim{"simulated (identified model)", {}, {}, 0xd62728, false, 1.5};
+    for (size_t k = 0; k < r.t.size(); ++k) {
+      if (r.t[k] < t_from) continue;
+      meas.x.push_back(r.t[k]);
+      meas.y.push_back(r.measured[k][c]);
+      sim.x.push_back(r.t[k]);
+      sim.y.push_back(r.simulated[k][c]);
+    }
+    panel.series = {meas, sim};
+    if (std::isfinite(r.holdout_t0) && r.holdout_t0 > t_from) {
+      panel.vlines = {r.holdout_t0};
+      panel.vline_label = "held-out data from here";
+    }
+    fig.panels.push_back(panel);
+  }
+  render::WritePlotPng(path, fig);
+}
+
+}  // namespace
+
+int IdentifyCommand(const std::vector<std::string>& args) {
+  const ParsedArgs a = ParseArgs(args, kOptions);
+  if (a.Has("help")) {
+    std::cout << "usage: fathom identify LOG.csv --model MODEL.urdf [options]\n\n" << OptionsHelp(kOptions)
+              << "\nSee docs/sysid.md.\n";
+    return kExitOk;
+  }
+  if (a.positionals.size() != 1) throw InputError("fathom identify: expected one LOG.csv (fathom identify --help)");
+  if (!a.Has("model")) throw InputError("fathom identify: --model MODEL.urdf is required (the vehicle's URDF)");
+  const std::string log_path = a.positionals[0];
+  const std::string model = a.Get("model");
+
+  IdentifyOptions opt;
+  try {
+    opt.structure = ParseStructure(a.Get("structure", "coupled3"));
+    opt.dofs = a.Get("dofs");
+    if (!opt.dofs.empty() && opt.structure != Structure::kDecoupled && opt.dofs != "all") {
+      // Validated by MakeProblemSpec below with a precise message.
+    }
+    std::stringstream est(a.Get("estimate"));
+    for (std::string tok; std::getline(est, tok, ',');) {
+      if (tok == "thrust_gain") opt.estimate.thrust_gain = true;
+      else if (tok == "buoyancy") opt.estimate.buoyancy = true;
+      else if (tok == "cob") opt.estimate.cob = true;
+      else throw std::invalid_argument("--estimate: '" + tok + "' is not thrust_gain, buoyancy or cob");
+    }
+    MakeProblemSpec(opt.structure, opt.dofs, opt.estimate);  // validate early
+  } catch (const std::invalid_argument& e) {
+    throw InputError(std::string("fathom identify: ") + e.what());
+  }
+  opt.oe.window = Number(a, "window", 5.0, 0.05, 1e6);
+  opt.holdout = Number(a, "holdout", 0.2, 0.0, 0.89);
+  opt.oe.loss = a.Get("loss", "huber");
+  if (opt.oe.loss != "huber" && opt.oe.loss != "cauchy" && opt.oe.loss != "none")
+    throw InputError("--loss: expected huber, cauchy or none, got '" + opt.oe.loss + "'");
+  opt.oe.loss_scale = Number(a, "loss-scale", 3.0, 0.1, 100.0);
+  opt.smoothing = Number(a, "smoothing", 0.5, 0.0, 100.0);
+  opt.max_step = Number(a, "max-step", 0.01, 1e-5, 1.0);
+  opt.oe.threads = static_cast<int>(Number(a, "threads", 1, 1, 64));
+  const double gravity = Number(a, "gravity", 9.81, 0.0, 100.0);
+  const double density = Number(a, "density", 1000.0, 1.0, 1e5);
+  const bool quiet = a.Has("quiet");
+  const bool tty = !quiet && isatty(STDERR_FILENO);
+  if (tty)
+    opt.oe.progress = [](const std::string& s) { std::fprintf(stderr, "\r[identify] %-78s", s.c_str()); };
+
+  LogOptions lo;
+  for (const std::string& m : a.values.count("map") ? a.values.at("map") : std::vector<std::string>{}) {
+    try {
+      ParseColumnMapping(m, &lo.map);
+    } catch (const std::invalid_argument& e) {
+      throw InputError(std::string("fathom identify: ") + e.what());
+    }
+  }
+  const std::string input = a.Get("input", "auto");
+  if (input == "auto") lo.input = LogInput::kAuto;
+  else if (input == "tau") lo.input = LogInput::kTau;
+  else if (input == "thrust") lo.input = LogInput::kThrust;
+  else if (input == "rpm") lo.input = LogInput::kRpm;
+  else throw InputError("--input: expected auto, tau, thrust or rpm, got '" + input + "'");
+  lo.true_state = a.Has("true-state");
+  lo.model_urdf = model;
+
+  const ModelPrior prior = LoadModelPrior(model, gravity, density);
+  const ProblemSpec spec = MakeProblemSpec(opt.structure, opt.dofs, opt.estimate);
+  std::array<bool, 8> need_state{};
+  for (int i = 0; i < 6; ++i) need_state[i] = spec.dofs[i];
+  need_state[6] = need_state[7] = spec.integrate_attitude;
+  std::array<bool, 6> need_tau = spec.dofs;
+  const LogData log = LoadLog(log_path, lo, need_state, need_tau);
+
+  fs::path out = a.Has("out") ? fs::path(a.Get("out"))
+                              : fs::path(log_path).parent_path() / (std::string("identify_") + StructureName(opt.structure));
+  // Identify first, then touch the output directory: a failed fit clobbers nothing.
+  const IdentifyResult r = Identify(log, prior, opt);
+  if (tty) std::fprintf(stderr, "\r%-90s\r", "");
+  PrepareRunDirectory(out, a.Has("force"), "identified.json");
+
+  ReportContext ctx;
+  ctx.log_path = log_path;
+  ctx.model_path = model;
+  ctx.log = &log;
+  ctx.options = opt;
+  ctx.command = "fathom identify";
+  for (const std::string& s : args) ctx.command += " " + s;
+  const fs::path urdf_out = out / fs::path(model).filename();
+  ctx.urdf_out = urdf_out.string();
+  WriteIdentifiedUrdf(model, urdf_out.string(), GzValues(r),
+                      std::string(" Hydrodynamic coefficients identified by fathom identify (") +
+                          StructureName(opt.structure) + ") from " + fs::path(log_path).filename().string() +
+                          "; see identified.json next to this file. ");
+  if (!a.Has("no-plots")) {
+    Plot((out / "fit.png").string(), r,
+         std::string("fathom identify, ") + StructureName(opt.structure) + ": measured vs simulated", -1e300);
+    ctx.plots.push_back("fit.png");
+    if (std::isfinite(r.holdout_t0)) {
+      Plot((out / "fit_holdout.png").string(), r, "held-out tail (not used by the fit)", r.holdout_t0);
+      ctx.plots.push_back("fit_holdout.png");
+    }
+  }
+  WriteIdentifiedJson((out / "identified.json").string(), r, ctx);
+  WriteReportMarkdown((out / "report.md").string(), r, ctx);
+
+  if (!quiet) {
+    std::printf("%-12s %14s %12s %30s %12s\n", "parameter", "value", "std error", "95 % interval", "model file");
+    for (const ParamResult& p : r.params) {
+      char ci[64] = "-";
+      if (std::isfinite(p.lo)) std::snprintf(ci, sizeof ci, "[%.5g, %.5g]", p.lo, p.hi);
+      std::printf("%-12s %14.6g %12.3g %30s %12.5g %s\n", p.name.c_str(), p.value, p.std_error, ci, p.prior,
+                  !p.free ? "(held)" : p.identifiable ? "" : "(not identifiable)");
+    }
+    for (const ChannelFit& f : r.channels)
+      std::printf("fit %-6s NRMSE held out %6.2f %%, fitted %6.2f %%%s\n", f.name.c_str(), 100 * f.nrmse_holdout,
+                  100 * f.nrmse_fit, f.adequate ? "" : "  <- inadequate");
+  }
+  for (const std::string& w : r.warnings) std::fprintf(stderr, "[identify] warning: %s\n", w.c_str());
+  if (!r.adequate) std::fprintf(stderr, "[identify] WARNING: %s\n", r.verdict.c_str());
+  std::fprintf(stderr, "[identify] %s: %d + %d Ceres iterations, %.2f s -> %s\n", StructureName(opt.structure),
+               r.ee_iterations, r.oe_iterations, r.seconds, out.string().c_str());
+  return kExitOk;
+}
+
+}  // namespace fathom

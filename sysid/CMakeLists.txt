@@ -1,0 +1,30 @@
+# System identification (docs/sysid.md): Ceres problems for added mass and
+# damping from logs. Added by the top-level CMakeLists.txt after render/.
+find_package(Ceres REQUIRED)
+
+set(FATHOM_SYSID_SOURCES "")
+foreach(s IN ITEMS log_data structure equation_error output_error identify report urdf_writeback thruster_wrench)
+  if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${s}.cc")
+    list(APPEND FATHOM_SYSID_SOURCES ${s}.cc)
+  endif()
+endforeach()
+add_library(fathom_sysid STATIC ${FATHOM_SYSID_SOURCES})
+target_include_directories(fathom_sysid PUBLIC ${CMAKE_SOURCE_DIR})
+target_link_libraries(fathom_sysid
+  PUBLIC fathom_sim Eigen3::Eigen Ceres::ceres
+  PRIVATE PkgConfig::TINYXML2 nlohmann_json::nlohmann_json)
+target_compile_options(fathom_sysid PRIVATE -Wall -Wextra)
+
+# The CLI's `fathom identify` (app/identify_command.cc) and `fathom vehicle` need it.
+target_link_libraries(fathom PRIVATE fathom_sysid)
+
+if(FATHOM_BUILD_TESTS)
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+  foreach(t savitzky_golay log_data structure urdf_writeback thruster_wrench identify identify_validation)
+    if(EXISTS "${CMAKE_SOURCE_DIR}/tests/sysid/test_${t}.cc")
+      fathom_test(test_sysid_${t} ${CMAKE_SOURCE_DIR}/tests/sysid/test_${t}.cc)
+      target_link_libraries(test_sysid_${t} PRIVATE fathom_sysid)
+    endif()
+  endforeach()
+endif()

@@ -1,0 +1,160 @@
+// The identification models as templated functions (double for simulation and
+// reports, ceres::Jet for automatic differentiation).
+//
+//   M(theta) nu_dot = rhs(theta; nu, roll, pitch, tau)
+//   rhs = k tau + D_lin nu + D_quad nu|nu| - g(eta) - [C_RB(nu) nu + C_A(nu) nu]
+// with diagonal M_A = -diag(Xudot ...), D_lin = diag(Xu ...), D_quad = diag(Xuu ...)
+// (Fossen signs), g from include/fathom/math/fossen.h with the buoyancy B and
+// r_b of theta, and the Coriolis terms only in the coupled structures. Body FRD,
+// SI units; no current (nu_r = nu). Per structure (sysid/structure.h):
+//   decoupled  M diagonal, no Coriolis: each DOF on its own;
+//   coupled3   w = p = q = 0 and roll = pitch = 0; the u, v, r rows solve the
+//              3x3 block of M (thesis eq. 3.16, as fathom's planar mode);
+//   fossen6    the full 6x6 solve.
+// The integrated state is x = [u v w p q r roll pitch]; DOFs a structure does
+// not model keep their logged values over a sample interval (`held`).
+#ifndef FATHOM_SYSID_DYNAMICS_H_
+#define FATHOM_SYSID_DYNAMICS_H_
+
+#include <cmath>
+
+#include <Eigen/Dense>
+#include <fathom/math/fossen.h>
+
+#include "sysid/structure.h"
+
+namespace fathom::sysid {
+
+template <typename T>
+using Vec6 = Eigen::Matrix<T, 6, 1>;
+template <typename T>
+using Mat6 = Eigen::Matrix<T, 6, 6>;
+
+// The added mass m_a = -[Xudot ... Nrdot] (physical, positive) of theta.
+template <typename T>
+Vec6<T> AddedMass(const T* theta) {
+  Vec6<T> ma;
+  for (int i = 0; i < 6; ++i) ma[i] = -theta[HydroIndex(0, i)];
+  return ma;
+}
+
+// C(M, nu) nu for M = [M11 M12; M21 M22] (Fossen 2011 eq. 3.46 / 6.43, the
+// symmetric part of M): a1 = M11 nu1 + M12 nu2, a2 = M21 nu1 + M22 nu2,
+// C nu = [-a1 x nu2; -a1 x nu1 - a2 x nu2]. Same as math::CoriolisFromMass(M, nu) * nu
+// without forming the matrix (this runs inside the autodiff of every sample).
+template <typename T>
+Vec6<T> CoriolisTimesNu(const Eigen::Matrix<T, 3, 1>& a1, const Eigen::Matrix<T, 3, 1>& a2, const Vec6<T>& nu) {
+  const Eigen::Matrix<T, 3, 1> nu1 = nu.template head<3>(), nu2 = nu.template tail<3>();
+  Vec6<T> c;
+  c.template head<3>() = -a1.cross(nu2);
+  c.template tail<3>() = -a1.cross(nu1) - a2.cross(nu2);
+  return c;
+}
+
+// rhs of M(theta) nu_dot = rhs for the structure at (nu, roll, pitch), wrench tau.
+template <typename T>
+Vec6<T> ModelRhs(Structure s, const RigidBody& rb, const T* theta, const Vec6<T>& nu, const T& roll, const T& pitch,
+                 const double* tau) {
+  using std::abs;
+  Vec6<T> rhs;
+  for (int i = 0; i < 6; ++i)
+    rhs[i] = theta[kThrustGain] * tau[i] + theta[HydroIndex(1, i)] * nu[i] +
+             theta[HydroIndex(2, i)] * nu[i] * abs(nu[i]);
+  if (s != Structure::kCoupled3) {  // level and neutral in the planar rows: g = 0 there
+    const Eigen::Matrix<T, 3, 1> r_g = rb.r_g.template cast<T>();
+    const Eigen::Matrix<T, 3, 1> r_b(theta[kCobX], theta[kCobX + 1], theta[kCobX + 2]);
+    rhs -= math::RestoringT<T>(T(rb.W), theta[kBuoyancy], r_g, r_b, roll, pitch);
+  }
+  if (s == Structure::kDecoupled) return rhs;
+  const Vec6<T> ma = AddedMass(theta);
+  const Mat6<T> mrb = rb.M_RB_sym.template cast<T>();
+  const Vec6<T> prb = mrb * nu;  // [a1; a2] of M_RB
+  Vec6<T> pa;
+  for (int i = 0; i < 6; ++i) pa[i] = ma[i] * nu[i];
+  rhs -= CoriolisTimesNu<T>(prb.template head<3>(), prb.template tail<3>(), nu) +
+         CoriolisTimesNu<T>(pa.template head<3>(), pa.template tail<3>(), nu);
+  return rhs;
+}
+
+// M(theta) v for the structure (decoupled: the diagonal of M only).
+template <typename T, typename V>
+Vec6<T> MassTimes(Structure s, const RigidBody& rb, const T* theta, const V& v) {
+  const Vec6<T> ma = AddedMass(theta);
+  Vec6<T> out;
+  for (int i = 0; i < 6; ++i) {
+    out[i] = ma[i] * v[i];
+    if (s == Structure::kDecoupled || rb.diagonal) {
+      out[i] += rb.M_RB(i, i) * v[i];
+    } else {
+      for (int j = 0; j < 6; ++j) out[i] += rb.M_RB(i, j) * v[j];
+    }
+  }
+  return out;
+}
+
+// Solves M(theta) a = rhs: diagonal when the structure or the rigid body is,
+// else the 3x3 block (coupled3) or the full 6x6 system (LU).
+template <typename T>
+Vec6<T> SolveAcceleration(Structure s, const RigidBody& rb, const T* theta, const Vec6<T>& rhs) {
+  const Vec6<T> ma = AddedMass(theta);
+  Vec6<T> a = Vec6<T>::Zero();
+  if (s == Structure::kDecoupled || rb.diagonal) {
+    for (int i = 0; i < 6; ++i) a[i] = rhs[i] / (rb.M_RB(i, i) + ma[i]);
+    if (s == Structure::kCoupled3) a[2] = a[3] = a[4] = T(0);
+    return a;
+  }
+  if (s == Structure::kCoupled3) {
+    const int keep[3] = {0, 1, 5};
+    Eigen::Matrix<T, 3, 3> M3;
+    Eigen::Matrix<T, 3, 1> r3;
+    for (int i = 0; i < 3; ++i) {
+      r3[i] = rhs[keep[i]];
+      for (int j = 0; j < 3; ++j) M3(i, j) = T(rb.M_RB(keep[i], keep[j]));
+      M3(i, i) += ma[keep[i]];
+    }
+    const Eigen::Matrix<T, 3, 1> a3 = M3.partialPivLu().solve(r3);
+    for (int i = 0; i < 3; ++i) a[keep[i]] = a3[i];
+    return a;
+  }
+  Mat6<T> M = rb.M_RB.template cast<T>();
+  for (int i = 0; i < 6; ++i) M(i, i) += ma[i];
+  return M.partialPivLu().solve(rhs);
+}
+
+// Time derivative of x = [nu(6) roll pitch]. `modelled[i]` false: entry i is
+// held (derivative 0, it keeps the logged value over the interval).
+template <typename T>
+void StateDerivative(Structure s, const RigidBody& rb, const T* theta, const T* x, const double* tau,
+                     const bool* modelled, T* xdot) {
+  using std::cos;
+  using std::sin;
+  Vec6<T> nu;
+  for (int i = 0; i < 6; ++i) nu[i] = x[i];
+  const Vec6<T> a = SolveAcceleration<T>(s, rb, theta, ModelRhs<T>(s, rb, theta, nu, x[6], x[7], tau));
+  for (int i = 0; i < 6; ++i) xdot[i] = modelled[i] ? a[i] : T(0);
+  if (!modelled[6] && !modelled[7]) return;
+  // Euler-angle rates (Fossen 2011 eq. 2.29), roll and pitch rows.
+  const T cphi = cos(x[6]), sphi = sin(x[6]);
+  const T tth = sin(x[7]) / cos(x[7]);
+  xdot[6] = modelled[6] ? T(nu[3] + sphi * tth * nu[4] + cphi * tth * nu[5]) : T(0);
+  xdot[7] = modelled[7] ? T(cphi * nu[4] - sphi * nu[5]) : T(0);
+}
+
+// One classic RK4 step of length h with tau held (zero-order hold).
+template <typename T>
+void Rk4Step(Structure s, const RigidBody& rb, const T* theta, const double* tau, const bool* modelled,
+             double h, T* x) {
+  T k1[8], k2[8], k3[8], k4[8], y[8];
+  StateDerivative<T>(s, rb, theta, x, tau, modelled, k1);
+  for (int i = 0; i < 8; ++i) y[i] = x[i] + T(0.5 * h) * k1[i];
+  StateDerivative<T>(s, rb, theta, y, tau, modelled, k2);
+  for (int i = 0; i < 8; ++i) y[i] = x[i] + T(0.5 * h) * k2[i];
+  StateDerivative<T>(s, rb, theta, y, tau, modelled, k3);
+  for (int i = 0; i < 8; ++i) y[i] = x[i] + T(h) * k3[i];
+  StateDerivative<T>(s, rb, theta, y, tau, modelled, k4);
+  for (int i = 0; i < 8; ++i) x[i] += T(h / 6.0) * (k1[i] + T(2) * k2[i] + T(2) * k3[i] + k4[i]);
+}
+
+}  // namespace fathom::sysid
+
+#endif  // FATHOM_SYSID_DYNAMICS_H_

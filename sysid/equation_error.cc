@@ -1,0 +1,137 @@
+#include "sysid/equation_error.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include <ceres/ceres.h>
+
+#include "sysid/dynamics.h"
+#include "sysid/savitzky_golay.h"
+
+namespace fathom::sysid {
+
+void ParameterBounds(const ModelPrior& prior, int i, double* lower, double* upper) {
+  const double inf = std::numeric_limits<double>::infinity();
+  if (i < 6) {
+    *lower = -50.0 * prior.rb.M_RB(i, i);
+    *upper = 0.0;
+  } else if (i < 18) {
+    *lower = -inf;
+    *upper = 0.0;
+  } else if (i == kThrustGain) {
+    *lower = 0.2;
+    *upper = 5.0;
+  } else if (i == kBuoyancy) {
+    *lower = 0.0;
+    *upper = 5.0 * prior.rb.W;
+  } else {
+    *lower = -1.0;
+    *upper = 1.0;
+  }
+}
+
+namespace {
+
+struct Sample {
+  double nu[6], nu_dot[6], roll, pitch, tau[6];
+};
+
+// Residual of one sample: the imbalance of the fitted rows, scaled.
+struct ImbalanceResidual {
+  const FitProblem* p;
+  const Theta* base;
+  const Sample* s;
+  const double* scale;
+
+  template <typename T>
+  bool operator()(T const* const* params, T* residual) const {
+    T theta[kNumTheta];
+    p->Expand(params[0], *base, theta);
+    Vec6<T> nu;
+    for (int i = 0; i < 6; ++i) nu[i] = T(s->nu[i]);
+    const Structure st = p->spec.structure;
+    const Vec6<T> rhs = ModelRhs<T>(st, p->prior->rb, theta, nu, T(s->roll), T(s->pitch), s->tau);
+    const Vec6<T> m_nu_dot = MassTimes<T>(st, p->prior->rb, theta, s->nu_dot);
+    int r = 0;
+    for (int i = 0; i < 6; ++i)
+      if (p->spec.dofs[i]) residual[r++] = (m_nu_dot[i] - rhs[i]) / scale[i];
+    return true;
+  }
+};
+
+}  // namespace
+
+EquationErrorResult EquationErrorEstimate(const FitProblem& p, const Theta& base, double smoothing_window) {
+  const LogData& log = *p.log;
+  EquationErrorResult result;
+  result.smoothing_window = smoothing_window;
+  const int half = std::max(2, static_cast<int>(std::lround(0.5 * smoothing_window / log.median_dt)));
+
+  // Smoothed velocities and their derivatives, per segment, on the fitted part.
+  std::vector<Sample> samples(p.fit_end);
+  std::vector<double> y(log.t.size());
+  SmoothedSignal sg;
+  for (int i = 0; i < 6; ++i) {
+    for (size_t k = 0; k < log.t.size(); ++k) y[k] = log.x[k][i];
+    for (size_t s = 0; s < log.segment_begin.size(); ++s) {
+      const size_t b = log.segment_begin[s];
+      const size_t e = std::min(p.fit_end, s + 1 < log.segment_begin.size() ? log.segment_begin[s + 1] : log.t.size());
+      if (b >= e) continue;
+      SavitzkyGolaySegment(log.t, y, b, e, half, 3, &sg);
+      for (size_t k = b; k < e; ++k) {
+        samples[k].nu[i] = sg.value[k];
+        samples[k].nu_dot[i] = sg.derivative[k];
+      }
+    }
+  }
+  std::array<double, 6> scale{};
+  for (size_t k = 0; k < p.fit_end; ++k) {
+    samples[k].roll = p.spec.structure == Structure::kCoupled3 ? 0.0 : log.x[k][6];
+    samples[k].pitch = p.spec.structure == Structure::kCoupled3 ? 0.0 : log.x[k][7];
+    for (int i = 0; i < 6; ++i) {
+      samples[k].tau[i] = log.tau[k][i];
+      scale[i] += log.tau[k][i] * log.tau[k][i];
+      if (p.spec.structure == Structure::kCoupled3 && (i == 2 || i == 3 || i == 4))
+        samples[k].nu[i] = samples[k].nu_dot[i] = 0.0;
+    }
+  }
+  for (double& s : scale) s = std::max(std::sqrt(s / std::max<size_t>(p.fit_end, 1)), 1e-6);
+
+  std::vector<double> x(p.free.size());
+  // A generic start, not the prior: the problem is linear in theta, so the
+  // estimate does not depend on it (only the bounds must hold).
+  for (size_t k = 0; k < p.free.size(); ++k) {
+    const int i = p.free[k];
+    x[k] = i < 18 ? -0.1 * p.prior->rb.M_RB(i % 6, i % 6) : base[i];
+  }
+  ceres::Problem problem;
+  int rows = 0;
+  for (int i = 0; i < 6; ++i) rows += p.spec.dofs[i];
+  for (size_t k = 0; k < p.fit_end; ++k) {
+    auto* cost = new ceres::DynamicAutoDiffCostFunction<ImbalanceResidual, 8>(
+        new ImbalanceResidual{&p, &base, &samples[k], scale.data()});
+    cost->AddParameterBlock(static_cast<int>(x.size()));
+    cost->SetNumResiduals(rows);
+    problem.AddResidualBlock(cost, new ceres::HuberLoss(3.0), x.data());
+  }
+  for (size_t k = 0; k < p.free.size(); ++k) {
+    double lo, hi;
+    ParameterBounds(*p.prior, p.free[k], &lo, &hi);
+    if (std::isfinite(lo)) problem.SetParameterLowerBound(x.data(), static_cast<int>(k), lo);
+    if (std::isfinite(hi)) problem.SetParameterUpperBound(x.data(), static_cast<int>(k), hi);
+  }
+  ceres::Solver::Options options;
+  options.linear_solver_type = ceres::DENSE_QR;
+  options.max_num_iterations = 50;
+  options.num_threads = 1;
+  options.logging_type = ceres::SILENT;
+  ceres::Solver::Summary summary;
+  ceres::Solve(options, &problem, &summary);
+  result.iterations = static_cast<int>(summary.iterations.size()) - 1;
+  result.theta = base;
+  for (size_t k = 0; k < p.free.size(); ++k) result.theta[p.free[k]] = x[k];
+  return result;
+}
+
+}  // namespace fathom::sysid

@@ -1,0 +1,54 @@
+// What the equation-error and output-error stages share: the log, the prior,
+// which parameters are free (theta is passed to Ceres compacted to the free
+// entries) and which state entries are integrated and fitted.
+#ifndef FATHOM_SYSID_FIT_PROBLEM_H_
+#define FATHOM_SYSID_FIT_PROBLEM_H_
+
+#include <array>
+#include <vector>
+
+#include "sysid/log_data.h"
+#include "sysid/structure.h"
+
+namespace fathom::sysid {
+
+struct FitProblem {
+  const LogData* log = nullptr;
+  const ModelPrior* prior = nullptr;
+  ProblemSpec spec;
+  std::vector<int> free;              // theta indices estimated, in order
+  std::array<bool, 8> modelled{};     // integrated state entries (u..r roll pitch)
+  std::vector<int> channels;          // fitted state entries (== modelled ones)
+  std::array<double, 8> sigma{};      // residual scale per state entry
+  size_t fit_end = 0;                 // samples [0, fit_end) are fitted, the rest held out
+  double max_step = 0.01;             // RK4 sub-step, s
+
+  // Full theta from the compact free vector (other entries from `base`).
+  template <typename T>
+  void Expand(const T* compact, const Theta& base, T* full) const {
+    for (int i = 0; i < kNumTheta; ++i) full[i] = T(base[i]);
+    for (size_t k = 0; k < free.size(); ++k) full[free[k]] = compact[k];
+  }
+  // Value a state entry the structure does not integrate takes at sample k.
+  double Held(size_t k, int i) const {
+    return spec.structure == Structure::kCoupled3 ? 0.0 : log->x[k][i];
+  }
+};
+
+// A multiple-shooting window: samples [begin, end) of one segment.
+struct Window {
+  size_t begin = 0, end = 0;
+};
+// Splits [from, to) into windows of about `seconds`, never across a segment
+// boundary; a remainder shorter than half a window joins the previous one, and
+// pieces of fewer than 3 samples are dropped.
+std::vector<Window> MakeWindows(const LogData& log, size_t from, size_t to, double seconds);
+
+// Simulates the model over window w from state x0 (8 entries) with theta;
+// writes the state at each sample of the window into out (end - begin rows).
+void SimulateWindow(const FitProblem& p, const Theta& theta, const Window& w, const std::array<double, 8>& x0,
+                    std::vector<std::array<double, 8>>* out);
+
+}  // namespace fathom::sysid
+
+#endif  // FATHOM_SYSID_FIT_PROBLEM_H_

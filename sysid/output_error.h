@@ -1,0 +1,63 @@
+// Output-error refinement by multiple shooting.
+//
+// The fitted part of the log is cut into windows (5 s by default). Each window
+// has its own initial state x0_w (the integrated entries of u v w p q r roll
+// pitch, initialised from the log), and the model is integrated over the window
+// (RK4, sub-steps <= max_step, the logged wrench held between samples) from it.
+// Ceres minimises
+//   sum_w sum_{k in w} sum_c rho( ((x_c(t_k; theta, x0_w) - y_c,k) / sigma_c)^2 )
+// over theta and all x0_w (DENSE_SCHUR eliminates the window states), with the
+// sign bounds and a robust loss rho (Huber or Cauchy at `loss_scale` sigma).
+// This is the maximum-likelihood estimate for white measurement noise; the
+// windows keep the integration from drifting away on long logs, as single
+// shooting does (Bock & Plitt 1984; Klein & Morelli 2006 ch. 6).
+// sigma_c is the noise level per channel: first estimated from the data
+// (NoiseSigma), then, after a first solve, the RMS residual of that channel.
+//
+// Covariance: ceres::Covariance of theta (the window states are marginalised),
+// scaled by the residual variance s^2 = sum r^2 / (N - n_params).
+#ifndef FATHOM_SYSID_OUTPUT_ERROR_H_
+#define FATHOM_SYSID_OUTPUT_ERROR_H_
+
+#include <functional>
+#include <string>
+
+#include <Eigen/Dense>
+
+#include "sysid/fit_problem.h"
+
+namespace fathom::sysid {
+
+struct OutputErrorOptions {
+  double window = 5.0;          // s
+  std::string loss = "huber";   // huber, cauchy or none
+  double loss_scale = 3.0;      // in units of sigma
+  int max_iterations = 100;
+  int threads = 1;              // > 1 is faster but not bit-reproducible
+  std::function<void(const std::string&)> progress;  // called once per iteration, may be empty
+};
+
+struct OutputErrorResult {
+  Theta theta{};
+  int iterations = 0;               // both passes
+  int windows = 0;
+  size_t residuals = 0;
+  double final_cost = 0.0;
+  double residual_variance = 0.0;   // s^2 of the normalised residuals
+  std::array<double, 8> rms{};      // RMS residual per state entry (fitted part, fitted x0)
+  bool covariance_ok = false;
+  Eigen::MatrixXd covariance;       // of the free entries (p.free order), scaled by s^2
+  std::string solver_report;        // Ceres' brief report of the last pass
+  bool converged = false;
+};
+
+OutputErrorResult OutputErrorFit(FitProblem* p, const Theta& start, const OutputErrorOptions& options);
+
+// Robust noise level of a channel: 1.4826 MAD of the second differences / sqrt(6)
+// (exact for white noise on a smooth signal; steps in the input only touch a few
+// differences). Over samples [0, to), per segment.
+double NoiseSigma(const LogData& log, int entry, size_t to);
+
+}  // namespace fathom::sysid
+
+#endif  // FATHOM_SYSID_OUTPUT_ERROR_H_

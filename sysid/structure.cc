@@ -1,0 +1,155 @@
+#include "sysid/structure.h"
+
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+#include <tinyxml2.h>
+
+#include "sim/error.h"
+#include "sim/vehicle_model.h"
+
+namespace fathom::sysid {
+
+const char* const kDofNames[6] = {"u", "v", "w", "p", "q", "r"};
+
+const std::array<ParamInfo, kNumTheta>& Parameters() {
+  static const std::array<ParamInfo, kNumTheta> kParams = {{
+      {"Xudot", "xDotU", "kg"}, {"Yvdot", "yDotV", "kg"}, {"Zwdot", "zDotW", "kg"},
+      {"Kpdot", "kDotP", "kg m^2"}, {"Mqdot", "mDotQ", "kg m^2"}, {"Nrdot", "nDotR", "kg m^2"},
+      {"Xu", "xU", "kg/s"}, {"Yv", "yV", "kg/s"}, {"Zw", "zW", "kg/s"},
+      {"Kp", "kP", "kg m^2/s"}, {"Mq", "mQ", "kg m^2/s"}, {"Nr", "nR", "kg m^2/s"},
+      {"Xuu", "xUabsU", "kg/m"}, {"Yvv", "yVabsV", "kg/m"}, {"Zww", "zWabsW", "kg/m"},
+      {"Kpp", "kPabsP", "kg m^2"}, {"Mqq", "mQabsQ", "kg m^2"}, {"Nrr", "nRabsR", "kg m^2"},
+      {"thrust_gain", "", "-"}, {"B", "", "N"},
+      {"x_b", "", "m"}, {"y_b", "", "m"}, {"z_b", "", "m"},
+  }};
+  return kParams;
+}
+
+Structure ParseStructure(const std::string& s) {
+  if (s == "decoupled") return Structure::kDecoupled;
+  if (s == "coupled3") return Structure::kCoupled3;
+  if (s == "fossen6") return Structure::kFossen6;
+  throw std::invalid_argument("--structure: expected decoupled, coupled3 or fossen6, got '" + s + "'");
+}
+
+const char* StructureName(Structure s) {
+  switch (s) {
+    case Structure::kDecoupled: return "decoupled";
+    case Structure::kCoupled3: return "coupled3";
+    case Structure::kFossen6: return "fossen6";
+  }
+  return "?";
+}
+
+namespace {
+
+// FLU (URDF) -> FRD (fathom): y and z flip.
+Eigen::Vector3d FluToFrd(const Eigen::Vector3d& v) { return {v.x(), -v.y(), -v.z()}; }
+
+bool ParseDouble(const char* text, double* out) {
+  if (!text) return false;
+  std::istringstream in(text);
+  in >> *out;
+  return !in.fail();
+}
+
+}  // namespace
+
+ModelPrior LoadModelPrior(const std::string& urdf, double gravity, double water_density) {
+  const VehicleModel vm = LoadVehicleModel(urdf);
+  ModelPrior prior;
+  prior.urdf = urdf;
+  const Eigen::Matrix3d flip = Eigen::Vector3d(1, -1, -1).asDiagonal();
+  prior.rb.r_g = FluToFrd(vm.com);
+  prior.rb.M_RB = math::RigidBodyMass(vm.mass, prior.rb.r_g, flip * vm.inertia_com * flip);
+  prior.rb.M_RB_sym = 0.5 * (prior.rb.M_RB + prior.rb.M_RB.transpose());
+  prior.rb.diagonal = (prior.rb.M_RB - math::Matrix6d(prior.rb.M_RB.diagonal().asDiagonal())).cwiseAbs().maxCoeff() == 0.0;
+  prior.rb.W = vm.mass * gravity;
+  prior.theta.fill(0.0);
+  prior.theta[kThrustGain] = 1.0;
+  prior.theta[kBuoyancy] = prior.rb.W;
+  for (int i = 0; i < 3; ++i) prior.theta[kCobX + i] = prior.rb.r_g[i];
+
+  // The blocks were parsed once already by LoadVehicleModel; here only the
+  // values identify needs are read (the plugins validate the rest).
+  for (const std::string& raw : vm.gazebo_blocks) {
+    tinyxml2::XMLDocument doc;
+    if (doc.Parse(raw.c_str(), raw.size()) != tinyxml2::XML_SUCCESS) continue;
+    const tinyxml2::XMLElement* g = doc.FirstChildElement("gazebo");
+    for (const tinyxml2::XMLElement* p = g ? g->FirstChildElement("plugin") : nullptr; p;
+         p = p->NextSiblingElement("plugin")) {
+      const std::string name = p->Attribute("name") ? p->Attribute("name") : "";
+      const std::string file = p->Attribute("filename") ? p->Attribute("filename") : "";
+      if (name == "gz::sim::systems::Hydrodynamics" || file.find("hydrodynamics") != std::string::npos) {
+        prior.has_hydro_block = true;
+        for (int i = 0; i < 18; ++i) {
+          const tinyxml2::XMLElement* e = p->FirstChildElement(Parameters()[i].gz);
+          double v = 0.0;
+          if (e && !ParseDouble(e->GetText(), &v))
+            throw InputError(urdf, 0, std::string("hydrodynamics block: <") + Parameters()[i].gz +
+                                          "> is not a number");
+          if (e) prior.theta[i] = v;  // diagonal terms: FLU and FRD values agree
+        }
+      } else if (name == "fathom::Restoring") {
+        prior.has_restoring_block = true;
+        double v = 0.0;
+        if (const tinyxml2::XMLElement* e = p->FirstChildElement("volume"); e && ParseDouble(e->GetText(), &v))
+          prior.theta[kBuoyancy] = water_density * gravity * v;
+        if (const tinyxml2::XMLElement* e = p->FirstChildElement("displaced_mass");
+            e && ParseDouble(e->GetText(), &v))
+          prior.theta[kBuoyancy] = gravity * v;
+        if (const tinyxml2::XMLElement* e = p->FirstChildElement("center_of_buoyancy"); e && e->GetText()) {
+          std::istringstream in(e->GetText());
+          Eigen::Vector3d c;
+          if (!(in >> c.x() >> c.y() >> c.z()))
+            throw InputError(urdf, 0, "fathom::Restoring block: <center_of_buoyancy> needs three numbers");
+          const Eigen::Vector3d rb = FluToFrd(c);
+          for (int i = 0; i < 3; ++i) prior.theta[kCobX + i] = rb[i];
+        }
+      }
+    }
+  }
+  return prior;
+}
+
+ProblemSpec MakeProblemSpec(Structure s, const std::string& dofs, const EstimateOptions& estimate) {
+  ProblemSpec spec;
+  spec.structure = s;
+  std::array<bool, 6> d{};
+  if (dofs.empty() || dofs == "all") {
+    if (s == Structure::kCoupled3 || (s == Structure::kDecoupled && dofs.empty()))
+      d = {true, true, false, false, false, true};
+    else
+      d.fill(true);
+  } else {
+    std::stringstream in(dofs);
+    std::string tok;
+    while (std::getline(in, tok, ',')) {
+      int k = -1;
+      for (int i = 0; i < 6; ++i)
+        if (tok == kDofNames[i]) k = i;
+      if (k < 0) throw std::invalid_argument("--dofs: '" + tok + "' is not one of u v w p q r (or 'all')");
+      d[k] = true;
+    }
+  }
+  if (s == Structure::kCoupled3 && d != std::array<bool, 6>{true, true, false, false, false, true})
+    throw std::invalid_argument("--dofs: the coupled3 structure (thesis eq. 3.16) is u,v,r");
+  if (s == Structure::kFossen6 && d != std::array<bool, 6>{true, true, true, true, true, true})
+    throw std::invalid_argument("--dofs: the fossen6 structure fits all six DOFs (--dofs all)");
+  if (s != Structure::kFossen6 && (estimate.buoyancy || estimate.cob))
+    throw std::invalid_argument("--estimate buoyancy/cob: only with --structure fossen6 (the restoring terms)");
+  spec.dofs = d;
+  spec.integrate_attitude = s == Structure::kFossen6 || (s == Structure::kDecoupled && (d[3] || d[4]));
+  spec.free.fill(false);
+  for (int i = 0; i < 6; ++i)
+    if (d[i])
+      for (int kind = 0; kind < 3; ++kind) spec.free[HydroIndex(kind, i)] = true;
+  spec.free[kThrustGain] = estimate.thrust_gain;
+  spec.free[kBuoyancy] = estimate.buoyancy;
+  for (int i = 0; i < 3; ++i) spec.free[kCobX + i] = estimate.cob;
+  return spec;
+}
+
+}  // namespace fathom::sysid
