@@ -211,7 +211,7 @@ int IdentifyCommand(const std::vector<std::string>& args) {
       char ci[64] = "-";
       if (std::isfinite(p.lo)) std::snprintf(ci, sizeof ci, "[%.5g, %.5g]", p.lo, p.hi);
       std::printf("%-12s %14.6g %12.3g %30s %12.5g %s\n", p.name.c_str(), p.value, p.std_error, ci, p.prior,
-                  !p.free ? "(held)" : p.identifiable ? "" : "(not identifiable)");
+                  !p.free ? "(held)" : !p.identifiable ? "(not identifiable)" : p.well_determined ? "" : "(poorly determined)");
     }
     for (const ChannelFit& f : r.channels)
       std::printf("fit %-6s NRMSE held out %6.2f %%, fitted %6.2f %%%s\n", f.name.c_str(), 100 * f.nrmse_holdout,

@@ -157,10 +157,13 @@ IdentifyResult Identify(const LogData& log, const ModelPrior& prior, const Ident
       r.std_error = std::sqrt(std::max(0.0, oer.covariance(k, k)));
       r.lo = r.value - 1.96 * r.std_error;
       r.hi = r.value + 1.96 * r.std_error;
-      if (r.std_error > 0.5 * std::fabs(r.value)) {
+      const double rel = r.std_error / std::max(std::fabs(r.value), 1e-300);
+      r.well_determined = rel <= 0.05;
+      if (rel > 0.5) {
         r.identifiable = false;
-        r.note = "not identifiable from this excitation: relative standard error " +
-                 Fmt(100.0 * r.std_error / std::max(std::fabs(r.value), 1e-300), 2) + " %";
+        r.note = "not identifiable from this excitation: relative standard error " + Fmt(100.0 * rel, 2) + " %";
+      } else if (!r.well_determined) {
+        r.note = "poorly determined by this excitation: relative standard error " + Fmt(100.0 * rel, 2) + " %";
       }
       // Strong correlations are reported, not flagged: the standard error
       // already includes them (e.g. the Munk moment fixes Xudot - Yvdot far

@@ -52,6 +52,7 @@ struct ParamResult {
   double prior = 0;              // the model file's value
   bool free = false;             // estimated (else held at the prior)
   bool identifiable = true;
+  bool well_determined = false;  // relative standard error <= 5 %
   std::string note;
 };
 

@@ -62,6 +62,7 @@ void WriteIdentifiedJson(const std::string& path, const IdentifyResult& r, const
     if (!p.gz.empty()) e["gz"] = p.gz;
     e["estimated"] = p.free;
     e["identifiable"] = p.identifiable;
+    e["well_determined"] = p.well_determined;
     if (!p.note.empty()) e["note"] = p.note;
     params[p.name] = e;
   }
@@ -128,7 +129,7 @@ void WriteReportMarkdown(const std::string& path, const IdentifyResult& r, const
     md << "| " << p.name << (p.gz.empty() ? "" : " (" + p.gz + ")") << " | " << G(p.value, 6) << " | "
        << G(p.std_error, 3) << " | " << (std::isfinite(p.lo) ? "[" + G(p.lo, 5) + ", " + G(p.hi, 5) + "]" : "–")
        << " | " << G(p.initial, 5) << " | " << G(p.prior, 5) << " | " << p.unit << " | "
-       << (!p.free ? "held: " + p.note : p.identifiable ? "" : "**" + p.note + "**") << " |\n";
+       << (!p.free ? "held: " + p.note : p.identifiable ? p.note : "**" + p.note + "**") << " |\n";
   }
   md << "\n## Fit per channel\n\nWindow simulations from the logged state at each window start; "
         "NRMSE = RMSE / std(measured). Adequate: held-out RMSE <= 2 noise + 2 % std.\n\n"
