@@ -34,8 +34,9 @@ const std::vector<OptionSpec> kOptions = {
     {"dofs", true, false, "fitted DOFs, e.g. u,v,r or all (decoupled only; coupled3 is u,v,r, fossen6 all)"},
     {"map", true, true, "NAME=COLUMN: the log's column for t, u..r, roll, pitch, tau_X..tau_N, thrust_i, rpm_i"},
     {"input", true, false, "auto (default), tau, thrust or rpm (per-thruster, converted with the model)"},
+    {"hold", true, false, "the wrench between samples: zoh (default for tau) or linear (default for thrust, rpm)"},
     {"true-state", false, false, "use u, v, ... even when the log has a sensor's u_meas, ..."},
-    {"estimate", true, false, "also estimate: thrust_gain, buoyancy, cob (comma list; the last two fossen6 only)"},
+    {"estimate", true, false, "also estimate: thrust_gain, buoyancy, cob (comma list; fossen6 only)"},
     {"window", true, false, "multiple-shooting window, s (default 5)"},
     {"holdout", true, false, "fraction of the log held out at its end for validation (default 0.2)"},
     {"loss", true, false, "huber (default), cauchy or none"},
@@ -140,6 +141,9 @@ int IdentifyCommand(const std::vector<std::string>& args) {
   opt.oe.loss_scale = Number(a, "loss-scale", 3.0, 0.1, 100.0);
   opt.smoothing = Number(a, "smoothing", 0.5, 0.0, 100.0);
   opt.max_step = Number(a, "max-step", 0.01, 1e-5, 1.0);
+  opt.hold = a.Get("hold");
+  if (!opt.hold.empty() && opt.hold != "zoh" && opt.hold != "linear")
+    throw InputError("--hold: expected zoh or linear, got '" + opt.hold + "'");
   opt.oe.threads = static_cast<int>(Number(a, "threads", 1, 1, 64));
   const double gravity = Number(a, "gravity", 9.81, 0.0, 100.0);
   const double density = Number(a, "density", 1000.0, 1.0, 1e5);

@@ -140,18 +140,21 @@ void StateDerivative(Structure s, const RigidBody& rb, const T* theta, const T* 
   xdot[7] = modelled[7] ? T(cphi * nu[4] - sphi * nu[5]) : T(0);
 }
 
-// One classic RK4 step of length h with tau held (zero-order hold).
+// One classic RK4 step of length h over which the wrench goes linearly from
+// tau_a to tau_b (tau_a == tau_b: zero-order hold).
 template <typename T>
-void Rk4Step(Structure s, const RigidBody& rb, const T* theta, const double* tau, const bool* modelled,
-             double h, T* x) {
+void Rk4Step(Structure s, const RigidBody& rb, const T* theta, const double* tau_a, const double* tau_b,
+             const bool* modelled, double h, T* x) {
+  double tau_mid[6];
+  for (int i = 0; i < 6; ++i) tau_mid[i] = 0.5 * (tau_a[i] + tau_b[i]);
   T k1[8], k2[8], k3[8], k4[8], y[8];
-  StateDerivative<T>(s, rb, theta, x, tau, modelled, k1);
+  StateDerivative<T>(s, rb, theta, x, tau_a, modelled, k1);
   for (int i = 0; i < 8; ++i) y[i] = x[i] + T(0.5 * h) * k1[i];
-  StateDerivative<T>(s, rb, theta, y, tau, modelled, k2);
+  StateDerivative<T>(s, rb, theta, y, tau_mid, modelled, k2);
   for (int i = 0; i < 8; ++i) y[i] = x[i] + T(0.5 * h) * k2[i];
-  StateDerivative<T>(s, rb, theta, y, tau, modelled, k3);
+  StateDerivative<T>(s, rb, theta, y, tau_mid, modelled, k3);
   for (int i = 0; i < 8; ++i) y[i] = x[i] + T(h) * k3[i];
-  StateDerivative<T>(s, rb, theta, y, tau, modelled, k4);
+  StateDerivative<T>(s, rb, theta, y, tau_b, modelled, k4);
   for (int i = 0; i < 8; ++i) x[i] += T(h / 6.0) * (k1[i] + T(2) * k2[i] + T(2) * k3[i] + k4[i]);
 }
 

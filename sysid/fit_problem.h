@@ -22,6 +22,7 @@ struct FitProblem {
   std::array<double, 8> sigma{};      // residual scale per state entry
   size_t fit_end = 0;                 // samples [0, fit_end) are fitted, the rest held out
   double max_step = 0.01;             // RK4 sub-step, s
+  bool linear_hold = false;           // wrench linear between samples (else held)
 
   // Full theta from the compact free vector (other entries from `base`).
   template <typename T>

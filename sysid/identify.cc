@@ -53,6 +53,9 @@ IdentifyResult Identify(const LogData& log, const ModelPrior& prior, const Ident
   p.prior = &prior;
   p.spec = MakeProblemSpec(options.structure, options.dofs, options.estimate);
   p.max_step = options.max_step;
+  if (!options.hold.empty() && options.hold != "zoh" && options.hold != "linear")
+    throw std::invalid_argument("--hold: expected zoh or linear, got '" + options.hold + "'");
+  p.linear_hold = options.hold.empty() ? log.input.rfind("tau", 0) != 0 : options.hold == "linear";
   res.spec = p.spec;
   for (int i = 0; i < 6; ++i) p.modelled[i] = p.spec.dofs[i];
   p.modelled[6] = p.modelled[7] = p.spec.integrate_attitude;

@@ -41,6 +41,11 @@ struct IdentifyOptions {
   double holdout = 0.2;          // fraction of the log's samples, at its end
   double smoothing = 0.5;        // s, Savitzky-Golay window of the equation error
   double max_step = 0.01;        // s, RK4 sub-step
+  // How the logged wrench acts between samples: "zoh" (held: a commanded
+  // wrench, e.g. scripted_wrench at the log rate) or "linear" (a measured,
+  // continuous one: thrust or RPM of thrusters with dynamics); "" = zoh for
+  // tau input, linear for thrust and rpm input.
+  std::string hold;
   OutputErrorOptions oe;
 };
 

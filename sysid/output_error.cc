@@ -42,6 +42,8 @@ std::vector<Window> MakeWindows(const LogData& log, size_t from, size_t to, doub
 
 namespace {
 
+// From sample k to k + 1: the wrench held (zero-order) or linear between the
+// two samples (first-order hold), in sub-steps of at most max_step.
 template <typename T>
 void IntegrateSample(const FitProblem& p, const T* theta, size_t k, T* x) {
   const LogData& L = *p.log;
@@ -50,7 +52,20 @@ void IntegrateSample(const FitProblem& p, const T* theta, size_t k, T* x) {
   const double dt = L.t[k + 1] - L.t[k];
   const int n = std::max(1, static_cast<int>(std::ceil(dt / p.max_step - 1e-9)));
   const double h = dt / n;
-  for (int s = 0; s < n; ++s) Rk4Step<T>(p.spec.structure, p.prior->rb, theta, L.tau[k].data(), p.modelled.data(), h, x);
+  if (!p.linear_hold) {
+    for (int s = 0; s < n; ++s)
+      Rk4Step<T>(p.spec.structure, p.prior->rb, theta, L.tau[k].data(), L.tau[k].data(), p.modelled.data(), h, x);
+    return;
+  }
+  double a[6], b[6];
+  for (int s = 0; s < n; ++s) {
+    const double fa = static_cast<double>(s) / n, fb = static_cast<double>(s + 1) / n;
+    for (int i = 0; i < 6; ++i) {
+      a[i] = L.tau[k][i] + fa * (L.tau[k + 1][i] - L.tau[k][i]);
+      b[i] = L.tau[k][i] + fb * (L.tau[k + 1][i] - L.tau[k][i]);
+    }
+    Rk4Step<T>(p.spec.structure, p.prior->rb, theta, a, b, p.modelled.data(), h, x);
+  }
 }
 
 struct WindowResidual {

@@ -140,6 +140,19 @@ ProblemSpec MakeProblemSpec(Structure s, const std::string& dofs, const Estimate
     throw std::invalid_argument("--dofs: the fossen6 structure fits all six DOFs (--dofs all)");
   if (s != Structure::kFossen6 && (estimate.buoyancy || estimate.cob))
     throw std::invalid_argument("--estimate buoyancy/cob: only with --structure fossen6 (the restoring terms)");
+  // The equations of decoupled and coupled3 are homogeneous in (M_RB + M_A,
+  // D, k): scaling all by c changes no motion, so k is not identifiable
+  // there. Only the restoring terms of fossen6 (with W fixed) set the scale,
+  // and not when B and r_b are free as well.
+  if (estimate.thrust_gain && s != Structure::kFossen6)
+    throw std::invalid_argument(
+        "--estimate thrust_gain: not identifiable with the " + std::string(StructureName(s)) +
+        " structure (its equations are homogeneous in the inertia, the damping and the gain); it needs "
+        "--structure fossen6, whose restoring forces fix the scale");
+  if (estimate.thrust_gain && estimate.buoyancy && estimate.cob)
+    throw std::invalid_argument(
+        "--estimate thrust_gain,buoyancy,cob: not identifiable together (with B and r_b free nothing fixes the "
+        "force scale); estimate the gain with at most one of buoyancy and cob");
   spec.dofs = d;
   spec.integrate_attitude = s == Structure::kFossen6 || (s == Structure::kDecoupled && (d[3] || d[4]));
   spec.free.fill(false);

@@ -13,7 +13,9 @@
 // (SNAME names, Fossen's negative signs), the rigid body of the URDF (fixed:
 // m and Xudot only ever appear together as m - Xudot in these equations), and
 // optionally a thrust gain k (tau_applied = k tau_logged), the buoyancy B and
-// the centre of buoyancy r_b (fossen6).
+// the centre of buoyancy r_b (fossen6 only: the other structures' equations are
+// homogeneous in inertia, damping and k, so k needs the restoring terms to fix
+// the force scale; W = m g stays fixed).
 //
 // The full parameter vector theta (kNumTheta entries, SI):
 //   0-5   Xudot Yvdot Zwdot Kpdot Mqdot Nrdot   kg, kg m^2         (<= 0)

@@ -26,6 +26,12 @@ namespace {
 using fathom::testing::SourceDir;
 using fathom::testing::TempDir;
 
+EstimateOptions GainOnly() {
+  EstimateOptions e;
+  e.thrust_gain = true;
+  return e;
+}
+
 std::string Model(const std::string& name) { return SourceDir() + "/models/" + name + "/" + name + ".urdf"; }
 
 // Runs worlds/sysid/<world>.world with `seed`; returns the vehicle's log path.
@@ -44,13 +50,14 @@ struct Fit {
   IdentifyResult result;
 };
 
-Fit Identify(const std::string& csv, const std::string& model, Structure s, const std::string& dofs, bool true_state) {
+Fit Identify(const std::string& csv, const std::string& model, Structure s, const std::string& dofs, bool true_state,
+             const EstimateOptions& estimate = {}) {
   Fit f;
   f.truth = LoadModelPrior(model, 9.81, 1000.0);
   LogOptions lo;
   lo.true_state = true_state;
   lo.model_urdf = model;
-  const ProblemSpec spec = MakeProblemSpec(s, dofs, {});
+  const ProblemSpec spec = MakeProblemSpec(s, dofs, estimate);
   std::array<bool, 8> need{};
   for (int i = 0; i < 6; ++i) need[i] = spec.dofs[i];
   need[6] = need[7] = spec.integrate_attitude;
@@ -58,6 +65,7 @@ Fit Identify(const std::string& csv, const std::string& model, Structure s, cons
   IdentifyOptions opt;
   opt.structure = s;
   opt.dofs = dofs;
+  opt.estimate = estimate;
   f.result = sysid::Identify(f.log, f.truth, opt);
   return f;
 }
@@ -98,6 +106,89 @@ TEST(IdentifyNoiseFree, BlueRovDecoupledSurgeAndYawWithin2Percent) {
                0.02, "BlueROV decoupled u");
   ExpectWithin(Identify(MakeLog("bluerov_yaw", "rov", 1), Model("bluerov2_heavy"), Structure::kDecoupled, "r", true),
                0.02, "BlueROV decoupled r");
+}
+
+// A log from thrusters with first-order dynamics: the delivered thrust_i,
+// converted with the model's geometry and held linearly between samples.
+TEST(IdentifyNoiseFree, FromThrusterDataWithin2Percent) {
+  const Fit f =
+      Identify(MakeLog("bluerov_thrusters", "rov", 1), Model("bluerov2_heavy"), Structure::kCoupled3, "", true);
+  EXPECT_EQ(f.log.input.rfind("thrust (8 thrusters", 0), 0u) << f.log.input;
+  ExpectWithin(f, 0.02, "BlueROV from thrusters");
+}
+
+// Copies a log with the wrench columns scaled: the thrust gain absorbs it.
+// fossen6 only: the restoring moments (W and r_b fixed) set the force scale.
+TEST(IdentifyNoiseFree, ThrustGainOfAMiscalibratedWrench) {
+  const std::string csv = MakeLog("bluerov_fossen6", "rov", 1);
+  std::ifstream in(csv);
+  const std::string scaled = TempDir("sysid_gain") + "/rov.csv";
+  std::ofstream out(scaled);
+  std::string line;
+  std::getline(in, line);
+  out << line << "\n";
+  while (std::getline(in, line)) {
+    std::stringstream ss(line);
+    std::string f, rebuilt;
+    for (int c = 0; std::getline(ss, f, ','); ++c) {
+      // tau_X .. tau_N are columns 13 .. 18 of fathom's log.
+      if (c >= 13 && c <= 18) {
+        char buf[32];
+        std::snprintf(buf, sizeof buf, "%.17g", 1.25 * std::stod(f));
+        f = buf;
+      }
+      rebuilt += (c ? "," : "") + f;
+    }
+    out << rebuilt << "\n";
+  }
+  out.close();
+  EstimateOptions e;
+  e.thrust_gain = true;
+  const Fit f = Identify(scaled, Model("bluerov2_heavy"), Structure::kFossen6, "", true, e);
+  ASSERT_EQ(f.result.params.size(), 19u);
+  for (const ParamResult& p : f.result.params) {
+    if (p.index == kThrustGain) {
+      EXPECT_NEAR(p.value, 0.8, 0.008) << p.note;
+    } else {
+      EXPECT_LT(RelErr(p, f.truth), 0.02) << p.name << " = " << p.value;
+    }
+  }
+  // Where nothing fixes the scale, identify says so instead of guessing.
+  const std::string why = fathom::testing::Catch([] { MakeProblemSpec(Structure::kCoupled3, "", GainOnly()); });
+  EXPECT_NE(why.find("not identifiable"), std::string::npos) << why;
+}
+
+// fossen6 with a wrong buoyancy and centre of buoyancy in the model file.
+TEST(IdentifyNoiseFree, BuoyancyAndCentreOfBuoyancy) {
+  const std::string dir = TempDir("sysid_cob");
+  std::ifstream in(Model("bluerov2_heavy"));
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string urdf = text.str();
+  const auto replace = [&](const std::string& a, const std::string& b) {
+    const size_t at = urdf.find(a);
+    ASSERT_NE(at, std::string::npos) << a;
+    urdf.replace(at, a.size(), b);
+  };
+  replace("<volume>0.0115</volume>", "<volume>0.0125</volume>");
+  replace("<center_of_buoyancy>0 0 0.02</center_of_buoyancy>", "<center_of_buoyancy>0.01 0.01 0.05</center_of_buoyancy>");
+  std::ofstream(dir + "/wrong.urdf") << urdf;
+  EstimateOptions e;
+  e.buoyancy = e.cob = true;
+  const std::string csv = MakeLog("bluerov_fossen6", "rov", 1);
+  const Fit f = Identify(csv, dir + "/wrong.urdf", Structure::kFossen6, "", true, e);
+  const ModelPrior truth = LoadModelPrior(Model("bluerov2_heavy"), 9.81, 1000.0);
+  ASSERT_EQ(f.result.params.size(), 22u);
+  for (const ParamResult& p : f.result.params) {
+    if (p.index == kBuoyancy) {
+      EXPECT_NEAR(p.value / truth.theta[kBuoyancy], 1.0, 0.005) << p.value;
+    } else if (p.index >= kCobX) {
+      EXPECT_NEAR(p.value, truth.theta[p.index], 0.001) << p.name;  // m (FRD: z_b = -0.02)
+    } else {
+      EXPECT_LT(std::fabs(p.value - truth.theta[p.index]) / std::fabs(truth.theta[p.index]), 0.02) << p.name;
+    }
+  }
+  EXPECT_TRUE(f.result.adequate) << f.result.verdict;
 }
 
 // Noisy logs over seeds: the estimates and their intervals are honest.
