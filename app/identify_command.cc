@@ -119,9 +119,6 @@ int IdentifyCommand(const std::vector<std::string>& args) {
   try {
     opt.structure = ParseStructure(a.Get("structure", "coupled3"));
     opt.dofs = a.Get("dofs");
-    if (!opt.dofs.empty() && opt.structure != Structure::kDecoupled && opt.dofs != "all") {
-      // Validated by MakeProblemSpec below with a precise message.
-    }
     std::stringstream est(a.Get("estimate"));
     for (std::string tok; std::getline(est, tok, ',');) {
       if (tok == "thrust_gain") opt.estimate.thrust_gain = true;
@@ -179,6 +176,18 @@ int IdentifyCommand(const std::vector<std::string>& args) {
 
   fs::path out = a.Has("out") ? fs::path(a.Get("out"))
                               : fs::path(log_path).parent_path() / (std::string("identify_") + StructureName(opt.structure));
+  // The inputs must survive a --force replacement of the output directory.
+  {
+    std::error_code ec;
+    const fs::path out_abs = fs::weakly_canonical(fs::absolute(out), ec);
+    for (const std::string& in : {log_path, model}) {
+      const fs::path in_abs = fs::weakly_canonical(fs::absolute(in), ec);
+      const auto rel = in_abs.lexically_relative(out_abs);
+      if (!rel.empty() && *rel.begin() != "..")
+        throw InputError("--out " + out.string() + ": " + in +
+                         " is inside it, and writing the results there would replace it; choose another --out");
+    }
+  }
   // Identify first, then touch the output directory: a failed fit clobbers nothing.
   const IdentifyResult r = Identify(log, prior, opt);
   if (tty) std::fprintf(stderr, "\r%-90s\r", "");
@@ -221,6 +230,7 @@ int IdentifyCommand(const std::vector<std::string>& args) {
       std::printf("fit %-6s NRMSE held out %6.2f %%, fitted %6.2f %%%s\n", f.name.c_str(), 100 * f.nrmse_holdout,
                   100 * f.nrmse_fit, f.adequate ? "" : "  <- inadequate");
   }
+  if (quiet) return kExitOk;
   for (const std::string& w : r.warnings) std::fprintf(stderr, "[identify] warning: %s\n", w.c_str());
   if (!r.adequate) std::fprintf(stderr, "[identify] WARNING: %s\n", r.verdict.c_str());
   std::fprintf(stderr, "[identify] %s: %d + %d Ceres iterations, %.2f s -> %s\n", StructureName(opt.structure),

@@ -111,7 +111,7 @@ void PrepareRunDirectory(const fs::path& dir, bool force, const std::string& mar
     if (!fs::is_directory(dir)) throw InputError(dir.string() + ": exists and is not a directory");
     const bool empty = fs::is_empty(dir);
     if (!empty && !force)
-      throw InputError("run directory " + dir.string() +
+      throw InputError("output directory " + dir.string() +
                        " exists already: pass --force to replace it, or --out to write elsewhere");
     if (!empty) {
       // Replace only what looks like a fathom run, never an arbitrary folder.

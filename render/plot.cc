@@ -317,14 +317,14 @@ void DrawPanel(Canvas& c, const Font& font, const PlotPanel& panel, int top, int
   auto py = [&](double v) { return std::clamp(by1 - (v - yr.lo) / (yr.hi - yr.lo) * (by1 - by0), -1e6, 1e6); };
 
   double xstep = 1, ystep = 1;
-  for (double t : Ticks(xr, (bx1 - bx0) / 110, &xstep)) {
+  for (double t : Ticks(xr, std::max(4, (bx1 - bx0) / 110), &xstep)) {
     const int col = static_cast<int>(std::floor(px(t)));
     if (col < bx0 || col >= bx1) continue;
     c.Fill(col, by0, col + 1, by1, kGrid);
     c.Fill(col, by1, col + 1, by1 + 4, kFrame);
     DrawMask(c, font.Render(TickLabel(t, xstep), kTickFont), px(t), by1 + 5, 0.5, 0, kInk);
   }
-  for (double t : Ticks(yr, (by1 - by0) / 40, &ystep)) {
+  for (double t : Ticks(yr, std::max(5, (by1 - by0) / 30), &ystep)) {
     const int row = static_cast<int>(std::floor(py(t)));
     if (row < by0 || row >= by1) continue;
     c.Fill(bx0, row, bx1, row + 1, kGrid);

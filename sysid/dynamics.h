@@ -132,7 +132,7 @@ void StateDerivative(Structure s, const RigidBody& rb, const T* theta, const T* 
   for (int i = 0; i < 6; ++i) nu[i] = x[i];
   const Vec6<T> a = SolveAcceleration<T>(s, rb, theta, ModelRhs<T>(s, rb, theta, nu, x[6], x[7], tau));
   for (int i = 0; i < 6; ++i) xdot[i] = modelled[i] ? a[i] : T(0);
-  if (!modelled[6] && !modelled[7]) return;
+  if (!modelled[6] && !modelled[7]) { xdot[6] = xdot[7] = T(0); return; }  // held: rate 0 (never garbage)
   // Euler-angle rates (Fossen 2011 eq. 2.29), roll and pitch rows.
   const T cphi = cos(x[6]), sphi = sin(x[6]);
   const T tth = sin(x[7]) / cos(x[7]);

@@ -37,12 +37,14 @@ struct Sample {
   double nu[6], nu_dot[6], roll, pitch, tau[6];
 };
 
-// Residual of one sample: the imbalance of the fitted rows, scaled.
+// Residual of one row (DOF) of one sample: its imbalance, scaled. One row per
+// residual block, so that the robust loss acts on each on its own.
 struct ImbalanceResidual {
   const FitProblem* p;
   const Theta* base;
   const Sample* s;
-  const double* scale;
+  int row;
+  double scale;
 
   template <typename T>
   bool operator()(T const* const* params, T* residual) const {
@@ -53,9 +55,7 @@ struct ImbalanceResidual {
     const Structure st = p->spec.structure;
     const Vec6<T> rhs = ModelRhs<T>(st, p->prior->rb, theta, nu, T(s->roll), T(s->pitch), s->tau);
     const Vec6<T> m_nu_dot = MassTimes<T>(st, p->prior->rb, theta, s->nu_dot);
-    int r = 0;
-    for (int i = 0; i < 6; ++i)
-      if (p->spec.dofs[i]) residual[r++] = (m_nu_dot[i] - rhs[i]) / scale[i];
+    residual[0] = (m_nu_dot[row] - rhs[row]) / scale;
     return true;
   }
 };
@@ -106,14 +106,15 @@ EquationErrorResult EquationErrorEstimate(const FitProblem& p, const Theta& base
     x[k] = i < 18 ? -0.1 * p.prior->rb.M_RB(i % 6, i % 6) : base[i];
   }
   ceres::Problem problem;
-  int rows = 0;
-  for (int i = 0; i < 6; ++i) rows += p.spec.dofs[i];
   for (size_t k = 0; k < p.fit_end; ++k) {
-    auto* cost = new ceres::DynamicAutoDiffCostFunction<ImbalanceResidual, 8>(
-        new ImbalanceResidual{&p, &base, &samples[k], scale.data()});
-    cost->AddParameterBlock(static_cast<int>(x.size()));
-    cost->SetNumResiduals(rows);
-    problem.AddResidualBlock(cost, new ceres::HuberLoss(3.0), x.data());
+    for (int i = 0; i < 6; ++i) {
+      if (!p.modelled[i]) continue;  // only the excited DOFs' rows carry information
+      auto* cost = new ceres::DynamicAutoDiffCostFunction<ImbalanceResidual, 16>(
+          new ImbalanceResidual{&p, &base, &samples[k], i, scale[i]});
+      cost->AddParameterBlock(static_cast<int>(x.size()));
+      cost->SetNumResiduals(1);
+      problem.AddResidualBlock(cost, new ceres::HuberLoss(3.0), x.data());
+    }
   }
   for (size_t k = 0; k < p.free.size(); ++k) {
     double lo, hi;

@@ -17,7 +17,8 @@ struct FitProblem {
   const ModelPrior* prior = nullptr;
   ProblemSpec spec;
   std::vector<int> free;              // theta indices estimated, in order
-  std::array<bool, 8> modelled{};     // integrated state entries (u..r roll pitch)
+  std::array<bool, 8> modelled{};     // integrated state entries (u..r roll pitch): the
+                                      // structure's DOFs that the log excites
   std::vector<int> channels;          // fitted state entries (== modelled ones)
   std::array<double, 8> sigma{};      // residual scale per state entry
   size_t fit_end = 0;                 // samples [0, fit_end) are fitted, the rest held out
@@ -31,8 +32,10 @@ struct FitProblem {
     for (size_t k = 0; k < free.size(); ++k) full[free[k]] = compact[k];
   }
   // Value a state entry the structure does not integrate takes at sample k.
+  // coupled3 is planar: w, p, q, roll and pitch are 0 there.
   double Held(size_t k, int i) const {
-    return spec.structure == Structure::kCoupled3 ? 0.0 : log->x[k][i];
+    const bool planar_zero = spec.structure == Structure::kCoupled3 && i != 0 && i != 1 && i != 5;
+    return planar_zero ? 0.0 : log->x[k][i];
   }
 };
 

@@ -40,8 +40,9 @@ Moments ChannelMoments(const LogData& log, int c, size_t from, size_t to) {
 
 std::map<std::string, double> GzValues(const IdentifyResult& r) {
   std::map<std::string, double> out;
+  // Parameters the log does not determine keep the model file's values.
   for (const ParamResult& p : r.params)
-    if (p.free && !p.gz.empty()) out[p.gz] = p.value;
+    if (p.free && p.identifiable && !p.gz.empty()) out[p.gz] = p.value;
   return out;
 }
 
@@ -57,10 +58,6 @@ IdentifyResult Identify(const LogData& log, const ModelPrior& prior, const Ident
     throw std::invalid_argument("--hold: expected zoh or linear, got '" + options.hold + "'");
   p.linear_hold = options.hold.empty() ? log.input.rfind("tau", 0) != 0 : options.hold == "linear";
   res.spec = p.spec;
-  for (int i = 0; i < 6; ++i) p.modelled[i] = p.spec.dofs[i];
-  p.modelled[6] = p.modelled[7] = p.spec.integrate_attitude;
-  for (int i = 0; i < 8; ++i)
-    if (p.modelled[i]) p.channels.push_back(i);
 
   // Data sufficiency.
   const size_t n = log.t.size();
@@ -112,6 +109,12 @@ IdentifyResult Identify(const LogData& log, const ModelPrior& prior, const Ident
     throw InputError(log.path, 0, "nothing to identify: no fitted velocity is excited: " + flat +
                                       ". Drive the vehicle with steps, multisines or PRBS (worlds/sysid/)");
   if (!flat.empty()) res.warnings.push_back("not excited, parameters kept at the model's values: " + flat);
+  // Integrated and fitted: the excited DOFs (the others keep their logged
+  // values), and roll and pitch when the structure integrates them and p or q moves.
+  for (int i = 0; i < 6; ++i) p.modelled[i] = p.spec.dofs[i] && free[HydroIndex(1, i)];
+  p.modelled[6] = p.modelled[7] = p.spec.integrate_attitude && (p.modelled[3] || p.modelled[4]);
+  for (int i = 0; i < 8; ++i)
+    if (p.modelled[i]) p.channels.push_back(i);
   for (int i = 0; i < kNumTheta; ++i)
     if (free[i]) p.free.push_back(i);
 
@@ -212,12 +215,12 @@ IdentifyResult Identify(const LogData& log, const ModelPrior& prior, const Ident
     const Moments mf = ChannelMoments(log, c, 0, p.fit_end);
     f.rms = mf.rms;
     f.rmse_fit = std::sqrt(ss_fit[c] / static_cast<double>(p.fit_end));
-    f.nrmse_fit = f.rmse_fit / std::max(mf.std, 1e-300);
+    f.nrmse_fit = mf.std > 0 ? f.rmse_fit / mf.std : NAN;
     double rmse = f.rmse_fit, sd = mf.std;
     if (p.fit_end < n) {
       const Moments mh = ChannelMoments(log, c, p.fit_end, n);
       f.rmse_holdout = std::sqrt(ss_hold[c] / static_cast<double>(n - p.fit_end));
-      f.nrmse_holdout = f.rmse_holdout / std::max(mh.std, 1e-300);
+      f.nrmse_holdout = mh.std > 0 ? f.rmse_holdout / mh.std : NAN;
       rmse = f.rmse_holdout;
       sd = mh.std;
     }

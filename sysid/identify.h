@@ -96,7 +96,8 @@ struct IdentifyResult {
 // short, nothing excited) and std::invalid_argument for bad options.
 IdentifyResult Identify(const LogData& log, const ModelPrior& prior, const IdentifyOptions& options);
 
-// The estimated coefficients by gz-sim name (URDF write-back).
+// The estimated, identifiable coefficients by gz-sim name (URDF write-back;
+// the others keep the model file's values).
 std::map<std::string, double> GzValues(const IdentifyResult& r);
 
 }  // namespace fathom::sysid

@@ -90,7 +90,9 @@ LogData LoadLog(const std::string& path, const LogOptions& options, const std::a
     if (!c) {
       std::string have;
       for (size_t i = 0; i < header.size() && i < 40; ++i) have += (i ? " " : "") + header[i];
-      throw InputError(path, 1, "no column '" + name + "' (" + why + ")" + DidYouMean(name, header) +
+      // One-letter names are all "close" to each other: no suggestion for them.
+      throw InputError(path, 1, "no column '" + name + "' (" + why + ")" +
+                                    (name.size() > 2 ? DidYouMean(name, header) : std::string()) +
                                     "; the log has: " + have + (header.size() > 40 ? " ..." : "") +
                                     ". Name yours with --map " + name + "=COLUMN");
     }

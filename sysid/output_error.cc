@@ -68,10 +68,31 @@ void IntegrateSample(const FitProblem& p, const T* theta, size_t k, T* x) {
   }
 }
 
+// Robust loss per residual, inside the residual: e -> sign(e) sqrt(rho(e^2)),
+// so that the squared residual is rho(e^2). A ceres::LossFunction would act on
+// the squared norm of the whole window instead (hundreds of residuals).
+struct RobustLoss {
+  enum Kind { kNone, kHuber, kCauchy } kind = kNone;
+  double scale = 3.0;
+  bool active = false;  // switched off to evaluate plain residuals
+
+  template <typename T>
+  T Apply(const T& e) const {
+    using std::log;
+    using std::sqrt;
+    if (!active || kind == kNone) return e;
+    const T a = e < T(0) ? T(-e) : e;
+    const T sign = e < T(0) ? T(-1) : T(1);
+    if (kind == kHuber) return a <= T(scale) ? e : T(sign * sqrt(T(2.0 * scale) * a - T(scale * scale)));
+    return T(sign * T(scale) * sqrt(log(T(1) + (a * a) / T(scale * scale))));
+  }
+};
+
 struct WindowResidual {
   const FitProblem* p;
   const Theta* base;
   Window w;
+  const RobustLoss* loss;
 
   template <typename T>
   bool operator()(T const* const* params, T* residual) const {
@@ -82,7 +103,7 @@ struct WindowResidual {
     int r = 0;
     for (size_t k = w.begin; k < w.end; ++k) {
       if (k > w.begin) IntegrateSample<T>(*p, theta, k - 1, x);
-      for (int c : p->channels) residual[r++] = (x[c] - T(p->log->x[k][c])) / p->sigma[c];
+      for (int c : p->channels) residual[r++] = loss->Apply(T((x[c] - T(p->log->x[k][c])) / p->sigma[c]));
     }
     return true;
   }
@@ -175,15 +196,16 @@ OutputErrorResult OutputErrorFit(FitProblem* p, const Theta& start, const Output
     p->sigma[c] = std::max(NoiseSigma(L, c, p->fit_end), 1e-9 + 1e-7 * peak);
   }
 
+  RobustLoss loss;
+  loss.kind = options.loss == "huber" ? RobustLoss::kHuber : options.loss == "cauchy" ? RobustLoss::kCauchy : RobustLoss::kNone;
+  loss.scale = options.loss_scale;
   auto build = [&](ceres::Problem* problem, bool robust) {
+    loss.active = robust;
     for (size_t w = 0; w < windows.size(); ++w) {
       ceres::CostFunction* cost =
-          WindowCost(new WindowResidual{p, &start, windows[w]}, static_cast<int>(th.size()), n_state,
+          WindowCost(new WindowResidual{p, &start, windows[w], &loss}, static_cast<int>(th.size()), n_state,
                      static_cast<int>((windows[w].end - windows[w].begin) * p->channels.size()));
-      ceres::LossFunction* loss = nullptr;
-      if (robust && options.loss == "huber") loss = new ceres::HuberLoss(options.loss_scale);
-      if (robust && options.loss == "cauchy") loss = new ceres::CauchyLoss(options.loss_scale);
-      problem->AddResidualBlock(cost, loss, th.data(), x0[w].data());
+      problem->AddResidualBlock(cost, nullptr, th.data(), x0[w].data());
     }
     for (size_t k = 0; k < p->free.size(); ++k) {
       double lo, hi;
@@ -194,22 +216,27 @@ OutputErrorResult OutputErrorFit(FitProblem* p, const Theta& start, const Output
       if (std::isfinite(hi)) problem->SetParameterUpperBound(th.data(), static_cast<int>(k), hi);
     }
   };
+  // Per-channel RMS of the plain residuals (physical units) and the sum of
+  // squares of the residuals as the solver sees them (robust when active).
   auto rms = [&](ceres::Problem* problem, double* sum_sq) {
-    std::vector<double> r;
     ceres::Problem::EvaluateOptions eo;
-    eo.apply_loss_function = false;
     eo.num_threads = options.threads;
+    std::vector<double> r;
     problem->Evaluate(eo, nullptr, &r, nullptr, nullptr);
+    *sum_sq = 0.0;
+    for (double v : r) *sum_sq += v * v;
+    const bool was = loss.active;
+    loss.active = false;
+    problem->Evaluate(eo, nullptr, &r, nullptr, nullptr);
+    loss.active = was;
     std::array<double, 8> ss{};
     std::array<size_t, 8> n{};
-    *sum_sq = 0.0;
     const size_t nc = p->channels.size();
     for (size_t i = 0; i < r.size(); ++i) {
       const int c = p->channels[i % nc];
       const double v = r[i] * p->sigma[c];
       ss[c] += v * v;
       ++n[c];
-      *sum_sq += r[i] * r[i];
     }
     std::array<double, 8> out{};
     for (int c : p->channels) out[c] = n[c] ? std::sqrt(ss[c] / n[c]) : 0.0;

@@ -147,7 +147,7 @@ void WriteReportMarkdown(const std::string& path, const IdentifyResult& r, const
       md << "| " << r.params[r.free[a]].name;
       for (size_t b = 0; b < r.free.size(); ++b) {
         const double v = r.correlation(a, b);
-        md << " | " << (a != b && std::fabs(v) > 0.9 ? "**" + G(v, 2) + "**" : G(v, 2));
+        md << " | " << (a != b && std::fabs(v) > 0.9 ? "**" + G(v, 3) + "**" : G(v, 2));
       }
       md << " |\n";
     }
