@@ -76,6 +76,12 @@ double RelErr(const ParamResult& p, const ModelPrior& truth) {
 
 void ExpectWithin(const Fit& f, double tol, const std::string& what) {
   ASSERT_FALSE(f.result.params.empty());
+  double worst = 0.0;
+  std::string worst_name;
+  for (const ParamResult& p : f.result.params)
+    if (p.free && RelErr(p, f.truth) > worst) worst = RelErr(p, f.truth), worst_name = p.name;
+  std::cout << "[max error] " << what << ": " << 100 * worst << " % (" << worst_name << "), "
+            << f.result.oe_iterations << " output-error iterations\n";
   for (const ParamResult& p : f.result.params) {
     ASSERT_TRUE(p.free) << what << " " << p.name << ": " << p.note;
     EXPECT_LT(RelErr(p, f.truth), tol) << what << " " << p.name << " = " << p.value << ", truth "
@@ -255,7 +261,9 @@ TEST(IdentifyStructure, DecoupledFitOfCoupledVehicleIsReportedInadequate) {
         << wrong.result.channels[c].name;
 }
 
-// Irregular sampling (every 7th row dropped), NaN rows and a 3 s gap.
+// Irregular sampling (every 7th row dropped where the wrench did not change at
+// it: a dropped change of the held wrench would be lost input, not irregular
+// timing), NaN rows and a 3 s gap.
 TEST(IdentifyLogs, DamagedLogStillIdentifies) {
   const std::string csv = MakeLog("bluerov_coupled3", "rov", 1);
   std::ifstream in(csv);
@@ -265,10 +273,21 @@ TEST(IdentifyLogs, DamagedLogStillIdentifies) {
   std::getline(in, line);
   out << line << "\n";
   int k = 0, nan_rows = 0;
+  std::string prev_tau;
+  const auto tau_of = [](const std::string& row) {  // columns 13 .. 18
+    size_t a = 0;
+    for (int c = 0; c < 13; ++c) a = row.find(',', a) + 1;
+    size_t b = a;
+    for (int c = 0; c < 6; ++c) b = row.find(',', b) + 1;
+    return row.substr(a, b - a);
+  };
   while (std::getline(in, line)) {
     ++k;
     const double t = std::stod(line.substr(0, line.find(',')));
-    if (k % 7 == 0 || (t >= 60.0 && t < 63.0)) continue;
+    const std::string tau = tau_of(line);
+    const bool same_wrench = tau == prev_tau;
+    prev_tau = tau;
+    if ((k % 7 == 0 && same_wrench) || (t >= 60.0 && t < 63.0)) continue;
     if (k % 97 == 0) {
       // u becomes NaN in this row.
       std::stringstream ss(line);
