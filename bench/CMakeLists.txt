@@ -31,3 +31,13 @@ target_compile_definitions(bench_render PRIVATE
   FATHOM_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
   FATHOM_PLUGIN_DIR="${FATHOM_PLUGIN_OUTPUT_DIR}")
 add_dependencies(bench_render scripted_wrench hydrodynamics restoring)
+
+# `fathom identify` (coupled 3-DOF, 180 s at 50 Hz) against one model pass over
+# the same log; the log is made by running the fathom binary on a sysid world.
+add_executable(bench_identify bench_identify.cc)
+target_link_libraries(bench_identify PRIVATE fathom_sysid benchmark::benchmark)
+target_compile_definitions(bench_identify PRIVATE
+  FATHOM_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+  FATHOM_EXE="$<TARGET_FILE:fathom>")
+target_compile_options(bench_identify PRIVATE -Wall -Wextra)
+add_dependencies(bench_identify fathom ${FATHOM_PLUGINS})

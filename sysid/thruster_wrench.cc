@@ -8,6 +8,7 @@
 
 #include "controllers/allocation_common/configuration_matrix.h"
 #include "sim/error.h"
+#include "sim/xml_escape.h"
 #include "sim/plugin_loader.h"
 #include "sim/simulation.h"
 #include "sim/world_loader.h"
@@ -18,20 +19,6 @@ namespace {
 namespace fs = std::filesystem;
 using Params = std::vector<std::pair<std::string, std::string>>;
 
-std::string XmlEscape(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      case '\'': out += "&apos;"; break;
-      default: out += c;
-    }
-  }
-  return out;
-}
 
 // A physics step so short that the vehicle of the private world does not move
 // measurably however long it is stepped, and a duration it never reaches

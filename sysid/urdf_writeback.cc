@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "sim/error.h"
+#include "sim/xml_escape.h"
 #include "sim/xml_error.h"
 
 namespace fathom::sysid {
@@ -39,19 +40,6 @@ std::string FormatDouble(double v) {
   return std::string(buf, r.ptr);
 }
 
-std::string Escape(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
-    }
-  }
-  return out;
-}
 
 bool IsXmlName(const std::string& s) {
   if (s.empty() || !(std::isalpha(static_cast<unsigned char>(s[0])) || s[0] == '_')) return false;
@@ -241,9 +229,9 @@ class Splicer {
     if (!ok_) return;
     const Tag& t = TagOf(e);
     if (t.self_closing)
-      edits_.push_back({t.gt - 1, t.gt + 1, ">" + Escape(text) + "</" + t.name + ">"});
+      edits_.push_back({t.gt - 1, t.gt + 1, ">" + XmlEscape(text) + "</" + t.name + ">"});
     else
-      edits_.push_back({t.gt + 1, t.close, Escape(text)});
+      edits_.push_back({t.gt + 1, t.close, XmlEscape(text)});
   }
 
   // Appends child elements (each a complete "<x>...</x>") at the end of e.
@@ -279,7 +267,7 @@ class Splicer {
       ok_ = false;
       return;
     }
-    edits_.push_back({v0, v1, Escape(value)});
+    edits_.push_back({v0, v1, XmlEscape(value)});
   }
 
   std::string Result() const {
@@ -493,7 +481,7 @@ void WriteIdentifiedUrdf(const std::string& src_urdf, const std::string& dst_urd
       std::vector<std::string> lines = {"<gazebo>"};
       if (!comment_xml.empty()) lines.push_back(step + comment_xml);
       lines.push_back(step + "<plugin filename=\"" + std::string(kGzFilename) + "\" name=\"" + kGzName + "\">");
-      lines.push_back(step + step + "<link_name>" + Escape(root) + "</link_name>");
+      lines.push_back(step + step + "<link_name>" + XmlEscape(root) + "</link_name>");
       for (const std::string& key : missing)
         lines.push_back(step + step + "<" + key + ">" + FormatDouble(values.at(key)) + "</" + key + ">");
       lines.push_back(step + "</plugin>");

@@ -55,6 +55,10 @@ target_compile_definitions(test_run_world PRIVATE FATHOM_EXE="$<TARGET_FILE:fath
 add_test(NAME cli_end_to_end
   COMMAND ${CMAKE_COMMAND} -E env FATHOM=$<TARGET_FILE:fathom> SRC=${CMAKE_SOURCE_DIR}
           bash ${CMAKE_SOURCE_DIR}/tests/integration/cli_test.sh)
+# `fathom identify` end to end: outputs, the URDF copy, overwrite protection, bad input.
+add_test(NAME identify_cli
+  COMMAND ${CMAKE_COMMAND} -E env FATHOM=$<TARGET_FILE:fathom> SRC=${CMAKE_SOURCE_DIR}
+          bash ${CMAKE_SOURCE_DIR}/tests/integration/identify_test.sh)
 # The SDK as a user sees it: install, build examples/depth_pd out of tree, load it.
 add_test(NAME example_plugin_out_of_tree
   COMMAND ${CMAKE_COMMAND} -E env FATHOM_BUILD=${CMAKE_BINARY_DIR} SRC=${CMAKE_SOURCE_DIR}
