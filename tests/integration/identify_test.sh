@@ -126,9 +126,18 @@ touch "$out/stale_marker"
 fathom identify "$log" --model "$model" --structure decoupled --dofs u --quiet --force
 check "--force replaces an earlier identify output" "[ $rc -eq 0 ] && [ -s $out/identified.json ] && [ ! -e $out/stale_marker ]"
 fathom identify "$log" --model "$model" --structure decoupled --dofs u --quiet --force --out "$tmp/surge"
-check "--force on a run directory (no identified.json): exit 2" "bad_input && grep -q 'identified.json' $tmp/stderr"
+check "--force on the run directory holding the log: exit 2" "bad_input && grep -q 'inside it' $tmp/stderr"
 check "... and the run directory is left untouched" \
   "cmp -s $log $tmp/surge_log_copy.csv && [ -s $tmp/surge/summary.json ] && [ ! -e $tmp/surge/identified.json ] && [ -d $out ]"
+mkdir -p "$tmp/other_run" && cp "$tmp/surge/summary.json" "$tmp/other_run/"
+fathom identify "$log" --model "$model" --structure decoupled --dofs u --quiet --force --out "$tmp/other_run"
+check "--force on another run directory (no identified.json): exit 2" \
+  "bad_input && grep -q 'identified.json' $tmp/stderr && [ -s $tmp/other_run/summary.json ]"
+# Refining from the previous copy: the model lies inside --out.
+cp "$out/bluerov2_heavy.urdf" "$tmp/model_copy.urdf"
+fathom identify "$log" --model "$out/bluerov2_heavy.urdf" --structure decoupled --dofs u --quiet --force --out "$out"
+check "--model inside --out with --force: exit 2, the model kept" \
+  "bad_input && grep -q 'inside it' $tmp/stderr && cmp -s $out/bluerov2_heavy.urdf $tmp/model_copy.urdf"
 
 # --- --quiet, and a renamed column mapped back with --map.
 py '
