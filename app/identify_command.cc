@@ -4,6 +4,7 @@
 // centre of buoyancy) from a log, and writes in --out: identified.json, a copy
 // of the model with the values in its gz-sim Hydrodynamics block, report.md
 // and PNG plots of measured and simulated velocities (docs/sysid.md).
+#include <glog/logging.h>
 #include <unistd.h>
 
 #include <cstdio>
@@ -105,6 +106,10 @@ void Plot(const std::string& path, const IdentifyResult& r, const std::string& t
 
 int IdentifyCommand(const std::vector<std::string>& args) {
   const ParsedArgs a = ParseArgs(args, kOptions);
+  // Ceres logs through glog; what it would warn about (a rank-deficient
+  // covariance) is in the report, so only its errors reach stderr.
+  if (!google::IsGoogleLoggingInitialized()) google::InitGoogleLogging("fathom");
+  FLAGS_minloglevel = google::GLOG_ERROR;
   if (a.Has("help")) {
     std::cout << "usage: fathom identify LOG.csv --model MODEL.urdf [options]\n\n" << OptionsHelp(kOptions)
               << "\nSee docs/sysid.md.\n";

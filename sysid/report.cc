@@ -110,9 +110,9 @@ void WriteReportMarkdown(const std::string& path, const IdentifyResult& r, const
   if (c.log->skipped_truncated) md << "; " << c.log->skipped_truncated << " truncated row skipped";
   if (c.log->gaps) md << "; " << c.log->gaps << " gaps, fitted as separate segments";
   md << "; median step " << G(c.log->median_dt) << " s)\n";
-  md << "- input: " << c.log->input << "; state columns:";
-  for (const auto& [k, v] : c.log->columns)
-    if (k.rfind("tau_", 0) != 0 && k.rfind("thrust_", 0) != 0 && k.rfind("rpm_", 0) != 0) md << " " << k << "=`" << v << "`";
+  md << "- input: " << c.log->input << "; columns: t=`" << c.log->columns.at("t") << "`";
+  for (const ChannelFit& f : r.channels)
+    if (auto it = c.log->columns.find(f.name); it != c.log->columns.end()) md << " " << f.name << "=`" << it->second << "`";
   md << "\n- model: `" << c.model_path << "` -> `" << c.urdf_out << "`\n";
   md << "- fitted: the first " << r.fit_samples << " samples; held out: the last " << r.holdout_samples;
   if (std::isfinite(r.holdout_t0)) md << " (t >= " << G(r.holdout_t0) << " s)";
