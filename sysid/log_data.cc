@@ -126,7 +126,9 @@ LogData LoadLog(const std::string& path, const LogOptions& options, const std::a
   });
   if (input == LogInput::kAuto) input = has_thrust && !options.model_urdf.empty() ? LogInput::kThrust
                                         : has_tau                               ? LogInput::kTau
-                                        : index.count("rpm_1") && !options.model_urdf.empty() ? LogInput::kRpm
+                                        : index.count(options.map.count("rpm_1") ? options.map.at("rpm_1") : "rpm_1") &&
+                                                  !options.model_urdf.empty()
+                                              ? LogInput::kRpm
                                                                                               : LogInput::kTau;
   std::array<int, 6> tau_col{-1, -1, -1, -1, -1, -1};
   std::vector<int> thr_col;
@@ -161,12 +163,21 @@ LogData LoadLog(const std::string& path, const LogOptions& options, const std::a
   std::vector<double> cmd(thr_col.size());
   int line_no = 1;
   std::string next;
-  bool have_next = static_cast<bool>(std::getline(in, next));
+  // Reads ahead to the next non-empty line, so that the last data row is known
+  // as such even when blank lines follow it (a truncated last row is skipped).
+  int next_no = line_no;
+  auto read_next = [&]() {
+    while (std::getline(in, next)) {
+      ++next_no;
+      if (!Trim(next).empty()) return true;
+    }
+    return false;
+  };
+  bool have_next = read_next();
   while (have_next) {
     line = next;
-    ++line_no;
-    have_next = static_cast<bool>(std::getline(in, next));
-    if (Trim(line).empty()) continue;
+    line_no = next_no;
+    have_next = read_next();
     ++d.rows;
     const std::vector<std::string> f = Split(line);
     if (f.size() != header.size()) {

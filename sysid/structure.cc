@@ -48,11 +48,14 @@ namespace {
 // FLU (URDF) -> FRD (fathom): y and z flip.
 Eigen::Vector3d FluToFrd(const Eigen::Vector3d& v) { return {v.x(), -v.y(), -v.z()}; }
 
+// The whole text (surrounding blanks allowed) must be one number.
 bool ParseDouble(const char* text, double* out) {
   if (!text) return false;
   std::istringstream in(text);
   in >> *out;
-  return !in.fail();
+  if (in.fail()) return false;
+  in >> std::ws;
+  return in.eof();
 }
 
 }  // namespace
@@ -95,11 +98,13 @@ ModelPrior LoadModelPrior(const std::string& urdf, double gravity, double water_
       } else if (name == "fathom::Restoring") {
         prior.has_restoring_block = true;
         double v = 0.0;
-        if (const tinyxml2::XMLElement* e = p->FirstChildElement("volume"); e && ParseDouble(e->GetText(), &v))
-          prior.theta[kBuoyancy] = water_density * gravity * v;
-        if (const tinyxml2::XMLElement* e = p->FirstChildElement("displaced_mass");
-            e && ParseDouble(e->GetText(), &v))
-          prior.theta[kBuoyancy] = gravity * v;
+        for (const char* key : {"volume", "displaced_mass"}) {
+          const tinyxml2::XMLElement* e = p->FirstChildElement(key);
+          if (!e) continue;
+          if (!ParseDouble(e->GetText(), &v))
+            throw InputError(urdf, 0, std::string("fathom::Restoring block: <") + key + "> is not a number");
+          prior.theta[kBuoyancy] = std::string(key) == "volume" ? water_density * gravity * v : gravity * v;
+        }
         if (const tinyxml2::XMLElement* e = p->FirstChildElement("center_of_buoyancy"); e && e->GetText()) {
           std::istringstream in(e->GetText());
           Eigen::Vector3d c;

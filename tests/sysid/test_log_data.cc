@@ -4,6 +4,7 @@
 // file, line and column). The thrust-input cases use the BlueROV2 Heavy model
 // and check against sysid::ThrusterWrench and by hand (four vertical
 // thrusters pushing up, the four horizontal ones cancelling).
+#include "support/expect_error.h"
 #include "sysid/log_data.h"
 
 #include <gtest/gtest.h>
@@ -24,6 +25,8 @@
 
 namespace fathom::sysid {
 namespace {
+
+using fathom::testing::InputErrorOf;
 
 constexpr std::array<bool, 8> kUvr = {true, true, false, false, false, true, false, false};
 constexpr std::array<bool, 8> kUvrAttitude = {true, true, false, false, false, true, true, true};
@@ -74,20 +77,6 @@ std::string FullLog(int n) {
   return s;
 }
 
-// The message of the fathom::InputError `f` throws; a failure if it throws
-// something else or nothing.
-std::string InputErrorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  } catch (const std::exception& e) {
-    ADD_FAILURE() << "expected fathom::InputError, got another exception: " << e.what();
-    return e.what();
-  }
-  ADD_FAILURE() << "expected fathom::InputError, nothing thrown";
-  return "";
-}
 
 std::string InvalidArgumentOf(const std::function<void()>& f) {
   try {
@@ -206,11 +195,11 @@ TEST_F(LogDataTest, MapRenamesColumns) {
 
   // A mapping to a column the log does not have names both, with a suggestion.
   LogOptions bad = o;
-  bad.map["v"] = "dvl_vz";
+  bad.map["v"] = "dvl_vyy";
   const std::string m = InputErrorOf([&] { LoadLog(path, bad, kUvr, kTauUvr); });
   EXPECT_NE(m.find(path + ":1:"), std::string::npos) << m;
-  EXPECT_NE(m.find("--map v=dvl_vz"), std::string::npos) << m;
-  EXPECT_NE(m.find("no column 'dvl_vz'"), std::string::npos) << m;
+  EXPECT_NE(m.find("--map v=dvl_vyy"), std::string::npos) << m;
+  EXPECT_NE(m.find("no column 'dvl_vyy'"), std::string::npos) << m;
   EXPECT_NE(m.find("did you mean 'dvl_vy'"), std::string::npos) << m;
 }
 
@@ -309,6 +298,11 @@ TEST_F(LogDataTest, TruncatedLastRowSkippedButShortMiddleRowIsAnError) {
   const LogData d2 = LoadLog(Write("trunc2.csv", FullLog(4) + "0.4,1.0,2.0\n"), LogOptions{}, kUvr, kTauUvr);
   EXPECT_EQ(d2.skipped_truncated, 1u);
   EXPECT_EQ(d2.t.size(), 4u);
+
+  // ... and with blank lines after it.
+  const LogData d3 = LoadLog(Write("trunc3.csv", FullLog(4) + "0.4,1.0,2.0\n\n\n"), LogOptions{}, kUvr, kTauUvr);
+  EXPECT_EQ(d3.skipped_truncated, 1u);
+  EXPECT_EQ(d3.t.size(), 4u);
 
   // Short row at line 4 (header = line 1), more rows after it.
   std::string text = std::string(kFullHeader) + "\n" + Join(FullRow(0)) + "\n" + Join(FullRow(1)) + "\n" +

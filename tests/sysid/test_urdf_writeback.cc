@@ -2,6 +2,7 @@
 // added coefficients (read back with tinyxml2 and with fathom's own loader),
 // mesh paths from another folder, a URDF without a Hydrodynamics block, unusual
 // layouts, and the errors.
+#include "support/expect_error.h"
 #include "sysid/urdf_writeback.h"
 
 #include <gtest/gtest.h>
@@ -25,6 +26,8 @@
 namespace fathom::sysid {
 namespace {
 
+using fathom::testing::InputErrorOf;
+
 namespace fs = std::filesystem;
 
 const std::string kBlueRov = std::string(FATHOM_SOURCE_DIR) + "/models/bluerov2_heavy/bluerov2_heavy.urdf";
@@ -35,8 +38,8 @@ const std::vector<std::string> kBlockNames = {"gz::sim::systems::Hydrodynamics",
 
 // A folder per test, removed after it unless the test failed.
 fs::path CurrentTestDir() {
-  return fs::path(testing::TempDir()) / ("urdf_writeback_" + std::to_string(::getpid()) + "_" +
-                                         testing::UnitTest::GetInstance()->current_test_info()->name());
+  return fs::path(::testing::TempDir()) / ("urdf_writeback_" + std::to_string(::getpid()) + "_" +
+                                         ::testing::UnitTest::GetInstance()->current_test_info()->name());
 }
 fs::path TestDir() {
   const fs::path d = CurrentTestDir();
@@ -44,7 +47,7 @@ fs::path TestDir() {
   fs::create_directories(d);
   return d;
 }
-class UrdfWriteback : public testing::Test {
+class UrdfWriteback : public ::testing::Test {
  protected:
   void TearDown() override {
     if (!HasFailure()) fs::remove_all(CurrentTestDir());
@@ -77,23 +80,7 @@ void ReplaceOnce(std::string* s, const std::string& from, const std::string& to)
   s->replace(p, from.size(), to);
 }
 
-// The message of the InputError `f` throws ("" and a failure if none).
-template <class F>
-std::string ErrorOf(F&& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "expected an InputError";
-  return "";
-}
 
-#define EXPECT_CONTAINS(haystack, needle)                                                 \
-  do {                                                                                    \
-    const std::string h_ = (haystack), n_ = (needle);                                     \
-    EXPECT_NE(h_.find(n_), std::string::npos) << "'" << h_ << "' lacks '" << n_ << "'"; \
-  } while (0)
 
 struct Parsed {
   tinyxml2::XMLDocument doc;
@@ -424,7 +411,7 @@ TEST_F(UrdfWriteback, RootLinkMustBeUnambiguousToCreateABlock) {
   ReplaceOnce(&two_roots, "<parent link=\"hull\"/>", "<parent link=\"fin\"/>");
   two_roots.insert(two_roots.find("  <joint"), "  <link name=\"spare\"/>\n");
   const fs::path src = Write(dir / "two_roots.urdf", two_roots);
-  const std::string msg = ErrorOf([&] { WriteIdentifiedUrdf(src.string(), (dir / "o.urdf").string(), {{"xU", -1}}, ""); });
+  const std::string msg = InputErrorOf([&] { WriteIdentifiedUrdf(src.string(), (dir / "o.urdf").string(), {{"xU", -1}}, ""); });
   EXPECT_CONTAINS(msg, src.string() + ":10: more than one root link (fin and spare)");
   EXPECT_FALSE(fs::exists(dir / "o.urdf"));
 }
@@ -492,7 +479,7 @@ TEST_F(UrdfWriteback, RefusesToOverwriteTheSource) {
   for (const std::string& dst : {src.string(), (dir / "model" / "." / "bluerov2.urdf").string(),
                                  (dir / "links" / ".." / "model" / "bluerov2.urdf").string(),
                                  (dir / "links" / "alias.urdf").string()}) {
-    const std::string msg = ErrorOf([&] { WriteIdentifiedUrdf(src.string(), dst, kBlueRovValues, kComment); });
+    const std::string msg = InputErrorOf([&] { WriteIdentifiedUrdf(src.string(), dst, kBlueRovValues, kComment); });
     EXPECT_CONTAINS(msg, "is the source model itself");
   }
   EXPECT_EQ(Read(src), original);
@@ -512,22 +499,22 @@ TEST_F(UrdfWriteback, MalformedXmlNamesFileAndLine) {
   ASSERT_NE(doc.LoadFile(src.c_str()), tinyxml2::XML_SUCCESS);
   ASSERT_GE(doc.ErrorLineNum(), 4);
   const fs::path dst = dir / "out.urdf";
-  const std::string msg = ErrorOf([&] { WriteIdentifiedUrdf(src.string(), dst.string(), kBlueRovValues, kComment); });
+  const std::string msg = InputErrorOf([&] { WriteIdentifiedUrdf(src.string(), dst.string(), kBlueRovValues, kComment); });
   EXPECT_CONTAINS(msg, src.string() + ":" + std::to_string(doc.ErrorLineNum()) + ": malformed XML");
   EXPECT_FALSE(fs::exists(dst));
 
   const fs::path sdf = Write(dir / "model.sdf", "<?xml version=\"1.0\"?>\n<sdf version=\"1.9\"><model name=\"m\"/></sdf>\n");
-  EXPECT_CONTAINS(ErrorOf([&] { WriteIdentifiedUrdf(sdf.string(), dst.string(), {}, ""); }),
+  EXPECT_CONTAINS(InputErrorOf([&] { WriteIdentifiedUrdf(sdf.string(), dst.string(), {}, ""); }),
                   sdf.string() + ":2: expected a URDF <robot> root element");
 
-  EXPECT_CONTAINS(ErrorOf([&] { WriteIdentifiedUrdf((dir / "missing.urdf").string(), dst.string(), {}, ""); }),
+  EXPECT_CONTAINS(InputErrorOf([&] { WriteIdentifiedUrdf((dir / "missing.urdf").string(), dst.string(), {}, ""); }),
                   (dir / "missing.urdf").string() + ": cannot read the model file");
-  EXPECT_CONTAINS(ErrorOf([&] { WriteIdentifiedUrdf(dir.string(), dst.string(), {}, ""); }),
+  EXPECT_CONTAINS(InputErrorOf([&] { WriteIdentifiedUrdf(dir.string(), dst.string(), {}, ""); }),
                   dir.string() + ": cannot read the model file");
   EXPECT_FALSE(fs::exists(dst));
 
   // The output folder does not exist.
-  EXPECT_CONTAINS(ErrorOf([&] { WriteIdentifiedUrdf(kBlueRov, (dir / "no" / "x.urdf").string(), {}, ""); }),
+  EXPECT_CONTAINS(InputErrorOf([&] { WriteIdentifiedUrdf(kBlueRov, (dir / "no" / "x.urdf").string(), {}, ""); }),
                   (dir / "no" / "x.urdf").string() + ": cannot write");
 }
 
@@ -545,7 +532,7 @@ TEST_F(UrdfWriteback, DuplicateCoefficientIsAnError) {
                              "  </gazebo>\n"
                              "</robot>\n");
   const fs::path dst = dir / "out.urdf";
-  EXPECT_CONTAINS(ErrorOf([&] { WriteIdentifiedUrdf(src.string(), dst.string(), {{"xU", -5}}, ""); }),
+  EXPECT_CONTAINS(InputErrorOf([&] { WriteIdentifiedUrdf(src.string(), dst.string(), {{"xU", -5}}, ""); }),
                   src.string() + ":7: the Hydrodynamics block has <xU> twice (also line 5)");
   EXPECT_FALSE(fs::exists(dst));
   // A duplicate that is not written is left to the reader.

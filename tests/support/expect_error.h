@@ -1,0 +1,40 @@
+// Assertions on errors: the message of the fathom::InputError a call throws,
+// and "this message contains that".
+#ifndef FATHOM_TESTS_SUPPORT_EXPECT_ERROR_H_
+#define FATHOM_TESTS_SUPPORT_EXPECT_ERROR_H_
+
+#include <gtest/gtest.h>
+
+#include <exception>
+#include <functional>
+#include <string>
+
+#include "sim/error.h"
+
+namespace fathom::testing {
+
+// The message of the fathom::InputError `f` throws; a test failure if it
+// throws something else or nothing.
+inline std::string InputErrorOf(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const InputError& e) {
+    return e.what();
+  } catch (const std::exception& e) {
+    ADD_FAILURE() << "expected fathom::InputError, got another exception: " << e.what();
+    return e.what();
+  }
+  ADD_FAILURE() << "expected fathom::InputError, nothing thrown";
+  return "";
+}
+
+}  // namespace fathom::testing
+
+// Evaluates each argument once.
+#define EXPECT_CONTAINS(haystack, needle)                                                 \
+  do {                                                                                    \
+    const std::string h_ = (haystack), n_ = (needle);                                     \
+    EXPECT_NE(h_.find(n_), std::string::npos) << "'" << h_ << "' lacks '" << n_ << "'"; \
+  } while (0)
+
+#endif  // FATHOM_TESTS_SUPPORT_EXPECT_ERROR_H_
