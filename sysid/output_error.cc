@@ -182,9 +182,22 @@ OutputErrorResult OutputErrorFit(FitProblem* p, const Theta& start, const Output
   int n_state = 0;
   for (bool m : p->modelled) n_state += m;
 
-  std::vector<double> th(p->free.size());
+  // One buffer for theta and every window state, in this order: Ceres'
+  // covariance orders parameter blocks by address, so separate allocations
+  // would change its rounding from one call to the next.
+  std::vector<double> buffer(p->free.size() + windows.size() * n_state);
+  struct Block {
+    double* ptr;
+    size_t n;
+    double* data() const { return ptr; }
+    size_t size() const { return n; }
+    bool empty() const { return n == 0; }
+    double& operator[](size_t i) const { return ptr[i]; }
+  };
+  const Block th{buffer.data(), p->free.size()};
+  std::vector<Block> x0;
+  for (size_t w = 0; w < windows.size(); ++w) x0.push_back({buffer.data() + th.n + w * n_state, size_t(n_state)});
   for (size_t k = 0; k < p->free.size(); ++k) th[k] = start[p->free[k]];
-  std::vector<std::vector<double>> x0(windows.size(), std::vector<double>(n_state));
   for (size_t w = 0; w < windows.size(); ++w)
     for (int i = 0, j = 0; i < 8; ++i)
       if (p->modelled[i]) x0[w][j++] = L.x[windows[w].begin][i];
