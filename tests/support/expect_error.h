@@ -1,5 +1,5 @@
-// Assertions on errors: the message of the fathom::InputError a call throws,
-// and "this message contains that".
+// Assertions on errors: the message of the fathom::InputError (or
+// std::invalid_argument) a call throws, and "this message contains that".
 #ifndef FATHOM_TESTS_SUPPORT_EXPECT_ERROR_H_
 #define FATHOM_TESTS_SUPPORT_EXPECT_ERROR_H_
 
@@ -7,6 +7,7 @@
 
 #include <exception>
 #include <functional>
+#include <stdexcept>
 #include <string>
 
 #include "sim/error.h"
@@ -25,6 +26,17 @@ inline std::string InputErrorOf(const std::function<void()>& f) {
     return e.what();
   }
   ADD_FAILURE() << "expected fathom::InputError, nothing thrown";
+  return "";
+}
+
+// The message of the std::invalid_argument `f` throws; a test failure if none.
+inline std::string InvalidArgumentOf(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  ADD_FAILURE() << "expected std::invalid_argument";
   return "";
 }
 

@@ -27,6 +27,7 @@ namespace fathom::sysid {
 namespace {
 
 using fathom::testing::InputErrorOf;
+using fathom::testing::InvalidArgumentOf;
 
 constexpr std::array<bool, 8> kUvr = {true, true, false, false, false, true, false, false};
 constexpr std::array<bool, 8> kUvrAttitude = {true, true, false, false, false, true, true, true};
@@ -75,17 +76,6 @@ std::string FullLog(int n) {
   std::string s = std::string(kFullHeader) + "\n";
   for (int k = 0; k < n; ++k) s += Join(FullRow(k)) + "\n";
   return s;
-}
-
-
-std::string InvalidArgumentOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const std::invalid_argument& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "expected std::invalid_argument";
-  return "";
 }
 
 TEST_F(LogDataTest, ReadsFathomColumnNames) {

@@ -37,23 +37,13 @@ namespace fathom::sysid {
 namespace {
 
 using fathom::testing::InputErrorOf;
+using fathom::testing::InvalidArgumentOf;
 
 using math::Matrix6d;
 using math::Vector6d;
 
 constexpr double kG = 9.81;
 constexpr double kRho = 1000.0;
-
-std::string InvalidArgumentOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const std::invalid_argument& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "expected std::invalid_argument";
-  return "";
-}
-
 
 // --- Structure names, parameter table -----------------------------------
 
