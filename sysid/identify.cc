@@ -223,6 +223,10 @@ IdentifyResult Identify(const LogData& log, const ModelPrior& prior, const Ident
       f.nrmse_holdout = mh.std > 0 ? f.rmse_holdout / mh.std : NAN;
       rmse = f.rmse_holdout;
       sd = mh.std;
+      if (!(mh.std > 5.0 * f.noise))
+        res.warnings.push_back("the held-out tail barely moves in " + f.name + " (std " + Fmt(mh.std) + " " +
+                               kChannelUnits[c] + ", noise " + Fmt(f.noise) +
+                               "): its NRMSE says little; end the log with excitation or choose --holdout");
     }
     f.adequate = rmse <= 2.0 * f.noise + 0.02 * sd;
     if (!f.adequate) {
