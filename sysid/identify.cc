@@ -71,9 +71,9 @@ IdentifyResult Identify(const LogData& log, const ModelPrior& prior, const Ident
   if (n - p.fit_end < 10) p.fit_end = n;
   const double fit_span = log.t[p.fit_end - 1] - log.t[0];
   OutputErrorOptions oe = options.oe;
-  if (fit_span < 4.0 * log.median_dt * 10 || fit_span < 2.0)
+  if (p.fit_end < 40 || fit_span < 2.0)
     throw InputError(log.path, 0, "too short to identify: the fitted part spans " + Fmt(fit_span) +
-                                      " s (need at least 2 s and 40 samples)");
+                                      " s in " + std::to_string(p.fit_end) + " samples (need at least 2 s and 40 samples)");
   if (fit_span < 2.0 * oe.window) {
     oe.window = fit_span / 2.0;
     res.warnings.push_back("the log is short: multiple-shooting window reduced to " + Fmt(oe.window) + " s");
