@@ -68,21 +68,18 @@ double Number(const ParsedArgs& a, const std::string& key, double def, double lo
 }
 
 void Plot(const std::string& path, const IdentifyResult& r, const std::string& title, double t_from) {
-  static const char* kNames[8] = {"u", "v", "w", "p", "q", "r", "roll", "pitch"};
-  static const char* kUnits[8] = {"m/s", "m/s", "m/s", "rad/s", "rad/s", "rad/s", "rad", "rad"};
   render::PlotFigure fig;
   fig.title = title;
   fig.panel_height = 220;
   for (const ChannelFit& f : r.channels) {
-    int c = 0;
-    while (f.name != kNames[c]) ++c;
+    const int c = f.entry;
     render::PlotPanel panel;
     char buf[160];
-    std::snprintf(buf, sizeof buf, "%s: NRMSE %.2f %% held out, %.2f %% fitted", kNames[c], 100 * f.nrmse_holdout,
+    std::snprintf(buf, sizeof buf, "%s: NRMSE %.2f %% held out, %.2f %% fitted", kStateNames[c], 100 * f.nrmse_holdout,
                   100 * f.nrmse_fit);
     panel.title = buf;
     panel.x_label = "t [s]";
-    panel.y_label = std::string(kNames[c]) + " [" + kUnits[c] + "]";
+    panel.y_label = std::string(kStateNames[c]) + " [" + kStateUnits[c] + "]";
     render::PlotSeries meas{"measured", {}, {}, 0x7f7f7f, false, 1.0};
     render::PlotSeries sim{"simulated (identified model)", {}, {}, 0xd62728, false, 1.5};
     for (size_t k = 0; k < r.t.size(); ++k) {

@@ -11,9 +11,6 @@
 namespace fathom::sysid {
 namespace {
 
-const char* const kChannelNames[8] = {"u", "v", "w", "p", "q", "r", "roll", "pitch"};
-const char* const kChannelUnits[8] = {"m/s", "m/s", "m/s", "rad/s", "rad/s", "rad/s", "rad", "rad"};
-
 std::string Fmt(double v, int prec = 3) {
   std::ostringstream s;
   s.precision(prec);
@@ -96,11 +93,11 @@ IdentifyResult Identify(const LogData& log, const ModelPrior& prior, const Ident
     const bool excited = m.std > 5.0 * noise[i] && m.std > 1e-6;
     any_excited |= excited;
     if (!excited) {
-      flat += std::string(flat.empty() ? "" : ", ") + kDofNames[i] + " (std " + Fmt(m.std) + " " +
-              kChannelUnits[i] + ", noise " + Fmt(noise[i]) + ")";
+      flat += std::string(flat.empty() ? "" : ", ") + kStateNames[i] + " (std " + Fmt(m.std) + " " +
+              kStateUnits[i] + ", noise " + Fmt(noise[i]) + ")";
       for (int kind = 0; kind < 3; ++kind) {
         free[HydroIndex(kind, i)] = false;
-        note[HydroIndex(kind, i)] = std::string("not identifiable: no excitation in ") + kDofNames[i] +
+        note[HydroIndex(kind, i)] = std::string("not identifiable: no excitation in ") + kStateNames[i] +
                                     "; kept at the model's value";
       }
     }
@@ -210,7 +207,8 @@ IdentifyResult Identify(const LogData& log, const ModelPrior& prior, const Ident
   std::string bad;
   for (int c : p.channels) {
     ChannelFit f;
-    f.name = kChannelNames[c];
+    f.entry = c;
+    f.name = kStateNames[c];
     f.noise = noise[c];
     const Moments mf = ChannelMoments(log, c, 0, p.fit_end);
     f.rms = mf.rms;
@@ -225,13 +223,13 @@ IdentifyResult Identify(const LogData& log, const ModelPrior& prior, const Ident
       sd = mh.std;
       if (!(mh.std > 5.0 * f.noise))
         res.warnings.push_back("the held-out tail barely moves in " + f.name + " (std " + Fmt(mh.std) + " " +
-                               kChannelUnits[c] + ", noise " + Fmt(f.noise) +
+                               kStateUnits[c] + ", noise " + Fmt(f.noise) +
                                "): its NRMSE says little; end the log with excitation or choose --holdout");
     }
     f.adequate = rmse <= 2.0 * f.noise + 0.02 * sd;
     if (!f.adequate) {
       res.adequate = false;
-      bad += std::string(bad.empty() ? "" : ", ") + f.name + " (RMSE " + Fmt(rmse) + " " + kChannelUnits[c] +
+      bad += std::string(bad.empty() ? "" : ", ") + f.name + " (RMSE " + Fmt(rmse) + " " + kStateUnits[c] +
              ", noise " + Fmt(f.noise) + ")";
     }
     res.channels.push_back(f);

@@ -62,6 +62,7 @@ struct ParamResult {
 };
 
 struct ChannelFit {
+  int entry = 0;                 // index into kStateNames
   std::string name;              // u v w p q r roll pitch
   double noise = 0;              // estimated noise sigma of the measurement
   double rms = 0;                // RMS of the measurement (fitted part)

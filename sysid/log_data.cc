@@ -10,12 +10,12 @@
 
 #include "sim/error.h"
 #include "sim/suggest.h"
+#include "sysid/structure.h"
 #include "sysid/thruster_wrench.h"
 
 namespace fathom::sysid {
 namespace {
 
-const char* const kStateNames[8] = {"u", "v", "w", "p", "q", "r", "roll", "pitch"};
 const char* const kTauNames[6] = {"tau_X", "tau_Y", "tau_Z", "tau_K", "tau_M", "tau_N"};
 
 std::string Trim(const std::string& s) {

@@ -42,7 +42,7 @@ void WriteIdentifiedJson(const std::string& path, const IdentifyResult& r, const
   j["structure"] = StructureName(r.spec.structure);
   nlohmann::json dofs = nlohmann::json::array();
   for (int i = 0; i < 6; ++i)
-    if (r.spec.dofs[i]) dofs.push_back(kDofNames[i]);
+    if (r.spec.dofs[i]) dofs.push_back(kStateNames[i]);
   j["dofs"] = dofs;
   j["input"] = c.log->input;
   j["samples"] = {{"rows", c.log->rows},           {"used", c.log->t.size()},

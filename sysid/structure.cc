@@ -4,14 +4,15 @@
 #include <sstream>
 #include <stdexcept>
 
-#include <tinyxml2.h>
 
+#include "plugins/common/gazebo_block.h"
 #include "sim/error.h"
 #include "sim/vehicle_model.h"
 
 namespace fathom::sysid {
 
-const char* const kDofNames[6] = {"u", "v", "w", "p", "q", "r"};
+const char* const kStateNames[8] = {"u", "v", "w", "p", "q", "r", "roll", "pitch"};
+const char* const kStateUnits[8] = {"m/s", "m/s", "m/s", "rad/s", "rad/s", "rad/s", "rad", "rad"};
 
 const std::array<ParamInfo, kNumTheta>& Parameters() {
   static const std::array<ParamInfo, kNumTheta> kParams = {{
@@ -75,45 +76,34 @@ ModelPrior LoadModelPrior(const std::string& urdf, double gravity, double water_
   prior.theta[kBuoyancy] = prior.rb.W;
   for (int i = 0; i < 3; ++i) prior.theta[kCobX + i] = prior.rb.r_g[i];
 
-  // The blocks were parsed once already by LoadVehicleModel; here only the
-  // values identify needs are read (the plugins validate the rest).
-  for (const std::string& raw : vm.gazebo_blocks) {
-    tinyxml2::XMLDocument doc;
-    if (doc.Parse(raw.c_str(), raw.size()) != tinyxml2::XML_SUCCESS) continue;
-    const tinyxml2::XMLElement* g = doc.FirstChildElement("gazebo");
-    for (const tinyxml2::XMLElement* p = g ? g->FirstChildElement("plugin") : nullptr; p;
-         p = p->NextSiblingElement("plugin")) {
-      const std::string name = p->Attribute("name") ? p->Attribute("name") : "";
-      const std::string file = p->Attribute("filename") ? p->Attribute("filename") : "";
-      if (name == "gz::sim::systems::Hydrodynamics" || file.find("hydrodynamics") != std::string::npos) {
-        prior.has_hydro_block = true;
-        for (int i = 0; i < 18; ++i) {
-          const tinyxml2::XMLElement* e = p->FirstChildElement(Parameters()[i].gz);
-          double v = 0.0;
-          if (e && !ParseDouble(e->GetText(), &v))
-            throw InputError(urdf, 0, std::string("hydrodynamics block: <") + Parameters()[i].gz +
-                                          "> is not a number");
-          if (e) prior.theta[i] = v;  // diagonal terms: FLU and FRD values agree
-        }
-      } else if (name == "fathom::Restoring") {
-        prior.has_restoring_block = true;
-        double v = 0.0;
-        for (const char* key : {"volume", "displaced_mass"}) {
-          const tinyxml2::XMLElement* e = p->FirstChildElement(key);
-          if (!e) continue;
-          if (!ParseDouble(e->GetText(), &v))
-            throw InputError(urdf, 0, std::string("fathom::Restoring block: <") + key + "> is not a number");
-          prior.theta[kBuoyancy] = std::string(key) == "volume" ? water_density * gravity * v : gravity * v;
-        }
-        if (const tinyxml2::XMLElement* e = p->FirstChildElement("center_of_buoyancy"); e && e->GetText()) {
-          std::istringstream in(e->GetText());
-          Eigen::Vector3d c;
-          if (!(in >> c.x() >> c.y() >> c.z()))
-            throw InputError(urdf, 0, "fathom::Restoring block: <center_of_buoyancy> needs three numbers");
-          const Eigen::Vector3d rb = FluToFrd(c);
-          for (int i = 0; i < 3; ++i) prior.theta[kCobX + i] = rb[i];
-        }
-      }
+  // The same blocks the hydrodynamics and restoring plugins read, through
+  // their parser; only the values identify needs (the plugins validate the rest).
+  namespace gzb = fathom::plugins;
+  const std::vector<gzb::GazeboPlugin> blocks = gzb::ParseGazeboPlugins(vm.gazebo_blocks);
+  auto number = [&](const gzb::BlockElement& e, const std::string& block) {
+    double v = 0.0;
+    if (!ParseDouble(e.text.c_str(), &v))
+      throw InputError(urdf, 0, block + " block: <" + e.name + "> is not a number");
+    return v;
+  };
+  if (const gzb::GazeboPlugin* p = gzb::FindGazeboPlugin(blocks, gzb::HydrodynamicsBlockNames())) {
+    prior.has_hydro_block = true;
+    for (int i = 0; i < 18; ++i)  // diagonal terms: FLU and FRD values agree
+      if (const gzb::BlockElement* e = p->Find(Parameters()[i].gz)) prior.theta[i] = number(*e, "hydrodynamics");
+  }
+  if (const gzb::GazeboPlugin* p = gzb::FindGazeboPlugin(blocks, gzb::RestoringBlockNames())) {
+    prior.has_restoring_block = true;
+    if (const gzb::BlockElement* e = p->Find("volume"))
+      prior.theta[kBuoyancy] = water_density * gravity * number(*e, "fathom::Restoring");
+    if (const gzb::BlockElement* e = p->Find("displaced_mass"))
+      prior.theta[kBuoyancy] = gravity * number(*e, "fathom::Restoring");
+    if (const gzb::BlockElement* e = p->Find("center_of_buoyancy")) {
+      std::istringstream in(e->text);
+      Eigen::Vector3d c;
+      if (!(in >> c.x() >> c.y() >> c.z()))
+        throw InputError(urdf, 0, "fathom::Restoring block: <center_of_buoyancy> needs three numbers");
+      const Eigen::Vector3d rb = FluToFrd(c);
+      for (int i = 0; i < 3; ++i) prior.theta[kCobX + i] = rb[i];
     }
   }
   return prior;
@@ -134,7 +124,7 @@ ProblemSpec MakeProblemSpec(Structure s, const std::string& dofs, const Estimate
     while (std::getline(in, tok, ',')) {
       int k = -1;
       for (int i = 0; i < 6; ++i)
-        if (tok == kDofNames[i]) k = i;
+        if (tok == kStateNames[i]) k = i;
       if (k < 0) throw std::invalid_argument("--dofs: '" + tok + "' is not one of u v w p q r (or 'all')");
       d[k] = true;
     }

@@ -52,7 +52,10 @@ const std::array<ParamInfo, kNumTheta>& Parameters();
 // Index into theta of the added-mass (0), linear (1) or quadratic (2) term of DOF d.
 constexpr int HydroIndex(int kind, int dof) { return 6 * kind + dof; }
 
-extern const char* const kDofNames[6];  // u v w p q r
+// The state entries identify integrates and fits, and their units:
+// u v w p q r (the six DOFs, indices 0-5), roll pitch.
+extern const char* const kStateNames[8];
+extern const char* const kStateUnits[8];
 
 Structure ParseStructure(const std::string& s);  // throws std::invalid_argument
 const char* StructureName(Structure s);

@@ -67,6 +67,20 @@ inline const GazeboPlugin* FindGazeboPlugin(const std::vector<GazeboPlugin>& plu
   return nullptr;
 }
 
+// The name= or filename= values of the blocks the built-in plugins read, in
+// one place so that everything reading a model (fathom identify too) finds the
+// same block the plugin does.
+inline const std::vector<std::string>& HydrodynamicsBlockNames() {
+  static const std::vector<std::string> kNames = {"gz::sim::systems::Hydrodynamics", "gz-sim-hydrodynamics-system",
+                                                  "ignition::gazebo::systems::Hydrodynamics",
+                                                  "ignition-gazebo-hydrodynamics-system"};
+  return kNames;
+}
+inline const std::vector<std::string>& RestoringBlockNames() {
+  static const std::vector<std::string> kNames = {"fathom::Restoring", "fathom-restoring"};
+  return kNames;
+}
+
 }  // namespace fathom::plugins
 
 #endif  // FATHOM_PLUGINS_COMMON_GAZEBO_BLOCK_H_

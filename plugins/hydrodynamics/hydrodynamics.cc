@@ -12,9 +12,6 @@ namespace {
 using fathom::ParamError;
 using fathom::hydro::Coefficients;
 
-const std::vector<std::string> kBlockNames = {"gz::sim::systems::Hydrodynamics", "gz-sim-hydrodynamics-system",
-                                              "ignition::gazebo::systems::Hydrodynamics",
-                                              "ignition-gazebo-hydrodynamics-system"};
 // Elements of gz-sim's block that are not coefficients and need no action here.
 const std::set<std::string> kBlockOther = {"link_name", "water_density", "default_current", "namespace",
                                            "disable_added_mass", "disable_coriolis", "topic"};
@@ -39,7 +36,7 @@ class Hydrodynamics {
     const fathom_vehicle_info* v = host.vehicle();
     if (!v) throw std::runtime_error("hydrodynamics is a vehicle plugin: put it inside a <vehicle>");
     const auto gz = fathom::plugins::ParseGazeboPlugins(host.ModelBlocks());
-    const fathom::plugins::GazeboPlugin* block = fathom::plugins::FindGazeboPlugin(gz, kBlockNames);
+    const fathom::plugins::GazeboPlugin* block = fathom::plugins::FindGazeboPlugin(gz, fathom::plugins::HydrodynamicsBlockNames());
     std::map<std::string, double> named;
     bool use_added_mass = true, use_coriolis = true;
     if (!block) {

@@ -9,7 +9,6 @@ namespace {
 
 using fathom::restoring::BodyShape;
 
-const std::vector<std::string> kBlockNames = {"fathom::Restoring", "fathom-restoring"};
 
 Eigen::Vector3d FluToFrd(const Eigen::Vector3d& v) { return {v.x(), -v.y(), -v.z()}; }
 
@@ -33,7 +32,7 @@ class Restoring {
     double volume = v->mass / rho;
     Eigen::Vector3d cob_flu = FluToFrd(Eigen::Vector3d(v->cog));  // FRD<->FLU is its own inverse
     const auto gz = fathom::plugins::ParseGazeboPlugins(host.ModelBlocks());
-    if (const auto* block = fathom::plugins::FindGazeboPlugin(gz, kBlockNames)) {
+    if (const auto* block = fathom::plugins::FindGazeboPlugin(gz, fathom::plugins::RestoringBlockNames())) {
       for (const auto& e : block->elements) {
         const std::string where = std::string(v->model_path) + ": fathom::Restoring block: <" + e.name + ">";
         if (e.name == "volume" || e.name == "displaced_mass") {

@@ -76,8 +76,9 @@ TEST(Structure, ParameterTable) {
   EXPECT_EQ(HydroIndex(2, 5), 17);
   for (int i = 0; i < 18; ++i) EXPECT_GT(std::string(p[i].gz).size(), 0u) << i;
   for (int i = 18; i < kNumTheta; ++i) EXPECT_STREQ(p[i].gz, "") << i;
-  EXPECT_STREQ(kDofNames[0], "u");
-  EXPECT_STREQ(kDofNames[5], "r");
+  EXPECT_STREQ(kStateNames[0], "u");
+  EXPECT_STREQ(kStateNames[5], "r");
+  EXPECT_STREQ(kStateNames[7], "pitch");
 }
 
 // --- MakeProblemSpec -------------------------------------------------------
