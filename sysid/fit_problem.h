@@ -20,6 +20,7 @@ struct FitProblem {
   std::array<bool, 8> modelled{};     // integrated state entries (u..r roll pitch): the
                                       // structure's DOFs that the log excites
   std::vector<int> channels;          // fitted state entries (== modelled ones)
+  std::array<double, 8> noise{};      // measurement noise per state entry (NoiseSigma over [0, fit_end))
   std::array<double, 8> sigma{};      // residual scale per state entry
   size_t fit_end = 0;                 // samples [0, fit_end) are fitted, the rest held out
   double max_step = 0.01;             // RK4 sub-step, s

@@ -83,7 +83,7 @@ IdentifyResult Identify(const LogData& log, const ModelPrior& prior, const Ident
   // Parameters of this structure and the excitation check.
   std::array<bool, kNumTheta> free = p.spec.free;
   std::array<std::string, kNumTheta> note;
-  std::array<double, 8> noise{};
+  std::array<double, 8>& noise = p.noise;
   for (int c = 0; c < 8; ++c) noise[c] = NoiseSigma(log, c, p.fit_end);
   bool any_excited = false;
   std::string flat;

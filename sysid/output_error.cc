@@ -206,7 +206,7 @@ OutputErrorResult OutputErrorFit(FitProblem* p, const Theta& start, const Output
   for (int c : p->channels) {
     double peak = 0.0;
     for (size_t k = 0; k < p->fit_end; ++k) peak = std::max(peak, std::fabs(L.x[k][c]));
-    p->sigma[c] = std::max(NoiseSigma(L, c, p->fit_end), 1e-9 + 1e-7 * peak);
+    p->sigma[c] = std::max(p->noise[c], 1e-9 + 1e-7 * peak);
   }
 
   RobustLoss loss;

@@ -11,8 +11,9 @@
 // This is the maximum-likelihood estimate for white measurement noise; the
 // windows keep the integration from drifting away on long logs, as single
 // shooting does (Bock & Plitt 1984; Klein & Morelli 2006 ch. 6).
-// sigma_c is the noise level per channel: first estimated from the data
-// (NoiseSigma), then, after a first solve, the RMS residual of that channel.
+// sigma_c is the noise level per channel: first the caller's estimate from the
+// data (FitProblem::noise, from NoiseSigma), then, after a first solve, the RMS
+// residual of that channel.
 //
 // Covariance: ceres::Covariance of theta (the window states are marginalised),
 // scaled by the residual variance s^2 = sum r^2 / (N - n_params).
