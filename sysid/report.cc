@@ -2,12 +2,11 @@
 
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
 
-#include "sim/error.h"
+#include "sim/atomic_file.h"
 
 namespace fathom::sysid {
 namespace {
@@ -21,15 +20,6 @@ std::string G(double v, int prec = 4) {
   return buf;
 }
 
-void WriteFile(const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary);
-    out << text;
-    if (!out) throw InputError(path, 0, "cannot write");
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) throw InputError(path, 0, "cannot write (rename failed)");
-}
 
 }  // namespace
 
@@ -98,7 +88,7 @@ void WriteIdentifiedJson(const std::string& path, const IdentifyResult& r, const
                  {"seconds", r.seconds},
                  {"report", r.solver_report}};
   j["warnings"] = r.warnings;
-  WriteFile(path, j.dump(2) + "\n");
+  WriteFileAtomically(path, j.dump(2) + "\n");
 }
 
 void WriteReportMarkdown(const std::string& path, const IdentifyResult& r, const ReportContext& c) {
@@ -157,7 +147,7 @@ void WriteReportMarkdown(const std::string& path, const IdentifyResult& r, const
     for (const std::string& p : c.plots) md << "![" << p << "](" << p << ")\n\n";
   }
   md << "\nCommand: `" << c.command << "`\n";
-  WriteFile(path, md.str());
+  WriteFileAtomically(path, md.str());
 }
 
 }  // namespace fathom::sysid

@@ -4,10 +4,8 @@
 
 #include <algorithm>
 #include <cctype>
-#include <cerrno>
 #include <charconv>
 #include <cmath>
-#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -16,6 +14,7 @@
 #include <unordered_map>
 #include <vector>
 
+#include "sim/atomic_file.h"
 #include "sim/error.h"
 #include "sim/xml_escape.h"
 #include "sim/xml_error.h"
@@ -353,26 +352,6 @@ std::string RebasedMesh(const std::string& uri, const fs::path& src_dir, const f
   return rel.generic_string();
 }
 
-void WriteAtomically(const fs::path& dst, const std::string& text) {
-  const fs::path tmp = dst.string() + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    out << text;
-    out.close();
-    if (!out) {
-      std::error_code ec;
-      fs::remove(tmp, ec);
-      throw InputError(dst.string(), 0,
-                       "cannot write " + tmp.string() + ": " + std::strerror(errno) + " (does the folder exist?)");
-    }
-  }
-  std::error_code ec;
-  fs::rename(tmp, dst, ec);
-  if (ec) {
-    fs::remove(tmp, ec);
-    throw InputError(dst.string(), 0, "cannot replace the file by " + tmp.string() + ": " + ec.message());
-  }
-}
 
 }  // namespace
 
@@ -512,7 +491,7 @@ void WriteIdentifiedUrdf(const std::string& src_urdf, const std::string& dst_urd
     XMLDocument check;
     if (check.Parse(spliced.data(), spliced.size()) == tinyxml2::XML_SUCCESS && Print(check) == out) out = spliced;
   }
-  WriteAtomically(dst, out);
+  WriteFileAtomically(dst, out);
 }
 
 }  // namespace fathom::sysid
