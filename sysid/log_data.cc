@@ -72,12 +72,17 @@ LogData LoadLog(const std::string& path, const LogOptions& options, const std::a
 
   LogData d;
   d.path = path;
-  auto column = [&](const std::string& name) -> std::optional<int> {
+  // The log's column for a fathom name: the user's --map, else the name itself.
+  auto mapped = [&](const std::string& name) {
     auto m = options.map.find(name);
-    const std::string col = m != options.map.end() ? m->second : name;
+    return m != options.map.end() ? m->second : name;
+  };
+  auto has = [&](const std::string& name) { return index.count(mapped(name)) > 0; };
+  auto column = [&](const std::string& name) -> std::optional<int> {
+    const std::string col = mapped(name);
     auto it = index.find(col);
     if (it == index.end()) {
-      if (m != options.map.end())
+      if (options.map.count(name))
         throw InputError(path, 1, "--map " + name + "=" + col + ": the log has no column '" + col + "'" +
                                       DidYouMean(col, header));
       return std::nullopt;
@@ -119,17 +124,14 @@ LogData LoadLog(const std::string& path, const LogOptions& options, const std::a
 
   // Input: body wrench or per-thruster thrust/RPM.
   LogInput input = options.input;
-  const bool has_thrust = index.count(options.map.count("thrust_1") ? options.map.at("thrust_1") : "thrust_1");
-  const bool has_tau = std::all_of(needed_tau.begin(), needed_tau.end(), [&, i = 0](bool need) mutable {
-    const std::string n = kTauNames[i++];
-    return !need || index.count(options.map.count(n) ? options.map.at(n) : n);
-  });
-  if (input == LogInput::kAuto) input = has_thrust && !options.model_urdf.empty() ? LogInput::kThrust
-                                        : has_tau                               ? LogInput::kTau
-                                        : index.count(options.map.count("rpm_1") ? options.map.at("rpm_1") : "rpm_1") &&
-                                                  !options.model_urdf.empty()
-                                              ? LogInput::kRpm
-                                                                                              : LogInput::kTau;
+  bool has_tau = true;
+  for (int i = 0; i < 6; ++i) has_tau &= !needed_tau[i] || has(kTauNames[i]);
+  const bool have_model = !options.model_urdf.empty();
+  if (input == LogInput::kAuto) {
+    if (has("thrust_1") && have_model) input = LogInput::kThrust;
+    else if (!has_tau && has("rpm_1") && have_model) input = LogInput::kRpm;
+    else input = LogInput::kTau;
+  }
   std::array<int, 6> tau_col{-1, -1, -1, -1, -1, -1};
   std::vector<int> thr_col;
   std::optional<ThrusterWrench> thrusters;
