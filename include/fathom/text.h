@@ -1,0 +1,111 @@
+// Reading numbers and suggesting names in user input: one rule for the whole
+// of fathom (world files, plugin parameters, the command line), so a value
+// that one place accepts is never refused by another.
+//
+//   number:   optional surrounding whitespace (space, tab, CR, LF), then one
+//             strtod number that is finite ("1", "-2.5e3", " 3 "); nothing else.
+//   integer:  a number as above that is a whole value within +-2^31.
+//   numbers:  numbers separated by whitespace ("0 0 5"), each as above.
+//   DidYouMean: the closest candidate by case-insensitive edit distance, if it
+//             is within max(2, |word|/3) edits; else the candidates when they
+//             are few; else nothing.
+#ifndef FATHOM_TEXT_H_
+#define FATHOM_TEXT_H_
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <cstdlib>
+#include <string>
+#include <vector>
+
+namespace fathom {
+
+inline bool IsBlank(char c) { return c == ' ' || c == '\t' || c == '\n' || c == '\r'; }
+
+// One number (see above). Returns false, leaving *out alone, otherwise.
+inline bool ParseNumber(const std::string& s, double* out) {
+  const char* b = s.c_str();
+  while (IsBlank(*b)) ++b;
+  if (*b == '\0') return false;
+  char* end = nullptr;
+  const double v = std::strtod(b, &end);
+  if (end == b) return false;
+  while (IsBlank(*end)) ++end;
+  if (*end != '\0' || !std::isfinite(v)) return false;
+  *out = v;
+  return true;
+}
+
+// A whole number within +-2^31 (see above).
+inline bool ParseInteger(const std::string& s, long* out) {
+  double v = 0.0;
+  if (!ParseNumber(s, &v) || v != std::floor(v) || std::fabs(v) > 2147483647.0) return false;
+  *out = static_cast<long>(v);
+  return true;
+}
+
+// Whitespace-separated numbers; false if any token is not a number. An empty
+// or blank string gives an empty list (callers decide whether that is allowed).
+inline bool ParseNumbers(const std::string& s, std::vector<double>* out) {
+  out->clear();
+  size_t i = 0;
+  while (i < s.size()) {
+    while (i < s.size() && IsBlank(s[i])) ++i;
+    if (i == s.size()) break;
+    size_t j = i;
+    while (j < s.size() && !IsBlank(s[j])) ++j;
+    double v = 0.0;
+    if (!ParseNumber(s.substr(i, j - i), &v)) return false;
+    out->push_back(v);
+    i = j;
+  }
+  return true;
+}
+
+// Levenshtein distance, case-insensitive.
+inline int EditDistance(const std::string& a, const std::string& b) {
+  std::vector<int> prev(b.size() + 1), cur(b.size() + 1);
+  for (size_t j = 0; j <= b.size(); ++j) prev[j] = static_cast<int>(j);
+  for (size_t i = 1; i <= a.size(); ++i) {
+    cur[0] = static_cast<int>(i);
+    for (size_t j = 1; j <= b.size(); ++j) {
+      const bool same = std::tolower(static_cast<unsigned char>(a[i - 1])) ==
+                        std::tolower(static_cast<unsigned char>(b[j - 1]));
+      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (same ? 0 : 1)});
+    }
+    std::swap(prev, cur);
+  }
+  return prev[b.size()];
+}
+
+// "'a', 'b' or 'c'"
+inline std::string JoinChoices(const std::vector<std::string>& choices) {
+  std::string s;
+  for (size_t i = 0; i < choices.size(); ++i) {
+    if (i > 0) s += (i + 1 == choices.size()) ? " or " : ", ";
+    s += "'" + choices[i] + "'";
+  }
+  return s;
+}
+
+// " (did you mean 'x'?)", " (expected one of 'a', 'b' or 'c')" or "" (see above).
+inline std::string DidYouMean(const std::string& word, const std::vector<std::string>& candidates) {
+  std::string best;
+  int best_d = 1 << 30;
+  for (const std::string& c : candidates) {
+    const int d = EditDistance(word, c);
+    if (d < best_d) {
+      best_d = d;
+      best = c;
+    }
+  }
+  const int limit = std::max(2, static_cast<int>(word.size()) / 3);
+  if (!best.empty() && best_d <= limit) return " (did you mean '" + best + "'?)";
+  if (!candidates.empty() && candidates.size() <= 12) return " (expected one of " + JoinChoices(candidates) + ")";
+  return "";
+}
+
+}  // namespace fathom
+
+#endif  // FATHOM_TEXT_H_
