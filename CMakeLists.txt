@@ -49,10 +49,11 @@ include(cmake/FathomPlugin.cmake)
 add_library(fathom_sim STATIC
   sim/csv_log.cc
   sim/frames.cc
+  sim/model.cc
+  sim/plugin_host.cc
   sim/plugin_loader.cc
   sim/rigid_body.cc
   sim/simulation.cc
-  sim/suggest.cc
   sim/vehicle_model.cc
   sim/world_loader.cc)
 target_include_directories(fathom_sim PUBLIC ${CMAKE_SOURCE_DIR})

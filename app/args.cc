@@ -2,9 +2,10 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <sstream>
 
 #include "sim/error.h"
-#include "sim/suggest.h"
+#include <fathom/text.h>
 
 namespace fathom {
 
@@ -54,10 +55,31 @@ std::string OptionsHelp(const std::vector<OptionSpec>& specs) {
   return s;
 }
 
+namespace {
+// 0.05, 1e+06, 64: the shortest form, as the bounds are written in the code.
+std::string FormatNumber(double v) {
+  std::ostringstream o;
+  o << v;
+  return o.str();
+}
+}  // namespace
+
+double ParseOptionNumber(const std::string& option, const std::string& value, double lo, double hi, bool lo_open) {
+  double v = 0.0;
+  if (!ParseNumber(value, &v) || v < lo || v > hi || (lo_open && v == lo)) {
+    std::string range;
+    if (lo == 0.0 && std::isinf(hi))
+      range = lo_open ? "a positive number" : "a non-negative number";
+    else
+      range = std::string("a number in ") + (lo_open ? "(" : "[") + FormatNumber(lo) + ", " + FormatNumber(hi) + "]";
+    throw InputError("option --" + option + ": expected " + range + ", got '" + value + "'");
+  }
+  return v;
+}
+
 double ParsePositiveSeconds(const std::string& option, const std::string& value) {
-  char* end = nullptr;
-  const double v = std::strtod(value.c_str(), &end);
-  if (value.empty() || *end != '\0' || !std::isfinite(v) || v <= 0)
+  double v = 0.0;
+  if (!ParseNumber(value, &v) || v <= 0)
     throw InputError("option --" + option + ": expected a positive number of seconds, got '" + value + "'");
   return v;
 }

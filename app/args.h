@@ -32,6 +32,10 @@ struct ParsedArgs {
 ParsedArgs ParseArgs(const std::vector<std::string>& args, const std::vector<OptionSpec>& specs);
 std::string OptionsHelp(const std::vector<OptionSpec>& specs);
 
+// --option's number (fathom::ParseNumber's rule) within [lo, hi] (lo itself
+// excluded when lo_open). Throws InputError naming the option and the range.
+double ParseOptionNumber(const std::string& option, const std::string& value, double lo, double hi,
+                         bool lo_open = false);
 double ParsePositiveSeconds(const std::string& option, const std::string& value);
 unsigned long long ParseSeed(const std::string& value);
 

@@ -55,16 +55,7 @@ const std::vector<OptionSpec> kOptions = {
 };
 
 double Number(const ParsedArgs& a, const std::string& key, double def, double lo, double hi) {
-  if (!a.Has(key)) return def;
-  const std::string s = a.Get(key);
-  char* end = nullptr;
-  const double v = std::strtod(s.c_str(), &end);
-  if (end == s.c_str() || *end != '\0' || !(v >= lo && v <= hi)) {
-    std::ostringstream m;
-    m << "--" << key << ": expected a number in [" << lo << ", " << hi << "], got '" << s << "'";
-    throw InputError(m.str());
-  }
-  return v;
+  return a.Has(key) ? ParseOptionNumber(key, a.Get(key), lo, hi) : def;
 }
 
 void Plot(const std::string& path, const IdentifyResult& r, const std::string& title, double t_from) {

@@ -7,7 +7,7 @@
 #include "app/exit_codes.h"
 #include "app/vehicle_command.h"
 #include "sim/error.h"
-#include "sim/suggest.h"
+#include <fathom/text.h>
 
 #ifndef FATHOM_VERSION
 #define FATHOM_VERSION "0.0.0"

@@ -28,7 +28,7 @@ int PluginsCommand(const std::vector<std::string>& argv) {
   for (const std::string& path : loader.Discover()) {
     const fathom_plugin_desc* d = nullptr;
     try {
-      d = loader.Load(path).desc;
+      d = loader.Load(path)->desc;
     } catch (const InputError& e) {
       std::cerr << "fathom: warning: skipping " << e.what() << "\n";
       continue;

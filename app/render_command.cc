@@ -46,15 +46,6 @@ std::vector<OptionSpec> RenderOptionSpecs() {
   return o;
 }
 
-double ParseNumber(const std::string& option, const std::string& v, double lo, bool lo_open) {
-  char* end = nullptr;
-  const double x = std::strtod(v.c_str(), &end);
-  if (v.empty() || *end != '\0' || !std::isfinite(x) || x < lo || (lo_open && x == lo))
-    throw InputError("option --" + option + ": expected a " + (lo_open ? "positive" : "non-negative") +
-                     " number, got '" + v + "'");
-  return x;
-}
-
 void ParseSize(const std::string& v, int* w, int* h) {
   const size_t x = v.find_first_of("xX");
   const auto whole = [](const std::string& s) {
@@ -114,13 +105,13 @@ int RenderCommand(const std::vector<std::string>& argv) {
   }
   const RunSetup setup = PrepareRun(a, "render");
   render::RenderOptions ro;
-  if (a.Has("fps")) ro.fps = ParseNumber("fps", a.Get("fps"), 0.0, true);
+  if (a.Has("fps")) ro.fps = ParseOptionNumber("fps", a.Get("fps"), 0.0, INFINITY, true);
   if (ro.fps > 1000) throw InputError("option --fps: at most 1000 frames per second, got " + a.Get("fps"));
   if (a.Has("size")) ParseSize(a.Get("size"), &ro.width, &ro.height);
-  if (a.Has("from")) ro.from = ParseNumber("from", a.Get("from"), 0.0, false);
-  if (a.Has("to")) ro.to = ParseNumber("to", a.Get("to"), 0.0, true);
+  if (a.Has("from")) ro.from = ParseOptionNumber("from", a.Get("from"), 0.0, INFINITY);
+  if (a.Has("to")) ro.to = ParseOptionNumber("to", a.Get("to"), 0.0, INFINITY, true);
   if (a.Has("samples")) {
-    const double s = ParseNumber("samples", a.Get("samples"), 1.0, false);
+    const double s = ParseOptionNumber("samples", a.Get("samples"), 1.0, INFINITY);
     if (s != std::floor(s) || s > 16) throw InputError("option --samples: expected 1 to 16, got " + a.Get("samples"));
     ro.samples = static_cast<int>(s);
   }

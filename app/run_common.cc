@@ -9,7 +9,10 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
+#include <fathom/marine/names.h>
+
 #include "app/exit_codes.h"
+#include "sim/atomic_file.h"
 #include "sim/error.h"
 #include "sim/world_loader.h"
 
@@ -21,8 +24,6 @@ namespace fathom {
 namespace {
 
 namespace fs = std::filesystem;
-
-const char* kStateNames[12] = {"x", "y", "z", "roll", "pitch", "yaw", "u", "v", "w", "p", "q", "r"};
 
 void WriteSummary(const std::string& dir, const Simulation& sim, const RunStats& stats, const std::string& status,
                   const std::string& message) {
@@ -47,7 +48,7 @@ void WriteSummary(const std::string& dir, const Simulation& sim, const RunStats&
     nlohmann::ordered_json fin;
     for (int k = 0; k < 12; ++k) {
       const double x = sim.state(i)[k];
-      fin[kStateNames[k]] = std::isfinite(x) ? nlohmann::ordered_json(x) : nlohmann::ordered_json(nullptr);
+      fin[marine::kStateNames[k]] = std::isfinite(x) ? nlohmann::ordered_json(x) : nlohmann::ordered_json(nullptr);
     }
     v["final_state"] = fin;
     nlohmann::ordered_json metrics = nlohmann::ordered_json::object();
@@ -62,14 +63,8 @@ void WriteSummary(const std::string& dir, const Simulation& sim, const RunStats&
   j["vehicles"] = vehicles;
   auto wit = sim.metrics().find("world");
   if (wit != sim.metrics().end()) j["world_metrics"] = wit->second;
-  // Write beside, then rename: a crash never leaves half a summary.
-  const fs::path tmp = fs::path(dir) / "summary.json.tmp";
-  {
-    std::ofstream out(tmp);
-    out << j.dump(2) << "\n";
-    if (!out) throw std::runtime_error("cannot write " + tmp.string());
-  }
-  fs::rename(tmp, fs::path(dir) / "summary.json");
+  // A crash never leaves half a summary.
+  WriteFileAtomically(fs::path(dir) / "summary.json", j.dump(2) + "\n");
 }
 
 }  // namespace
@@ -144,20 +139,7 @@ int ExecuteRun(Simulation& sim, const RunSetup& setup, const std::function<void(
   int code = kExitOk;
   std::string status = "ok", message;
   try {
-    if (!after_step) {
-      stats = sim.Run(progress ? std::function<void(double)>(report) : std::function<void(double)>());
-    } else {
-      // Simulation::Run's loop, with the hook after every step.
-      const uint64_t first = sim.step_count();
-      for (bool more = true; more;) {
-        more = sim.Step();
-        after_step();
-        if (progress && sim.step_count() % 2000 == 0) report(sim.time());
-      }
-      stats.steps = std::min(sim.step_count(), sim.total_steps()) - std::min(first, sim.total_steps());
-      stats.sim_time = static_cast<double>(stats.steps) * spec.step;
-      stats.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    }
+    stats = sim.Run(progress ? std::function<void(double)>(report) : std::function<void(double)>(), after_step);
   } catch (const DivergedError& e) {
     status = "diverged";
     message = e.what();

@@ -19,7 +19,7 @@
 #include "render/vehicle_mesh.h"
 #include "sim/error.h"
 #include "sim/simulation.h"
-#include "sim/suggest.h"
+#include <fathom/text.h>
 #include "sim/vehicle_model.h"
 
 namespace fathom::render {

@@ -3,6 +3,8 @@
 #ifndef FATHOM_SIM_BUS_H_
 #define FATHOM_SIM_BUS_H_
 
+#include <fathom/state.h>
+
 #include <map>
 #include <memory>
 #include <string>
@@ -31,6 +33,27 @@ class Bus {
     std::vector<std::string> out;
     for (const auto& kv : signals_) out.push_back(kv.first);
     return out;
+  }
+
+  // Every signal's values (part of a running state). Load writes into the
+  // existing arrays, so pointers handed out stay valid; false if the saved
+  // bus has other signals or sizes than this one.
+  void Save(StateWriter& out) const {
+    out(static_cast<uint64_t>(signals_.size()));
+    for (const auto& kv : signals_) out(kv.first, *kv.second);
+  }
+  bool Load(StateReader& in) {
+    uint64_t n = 0;
+    in(n);
+    if (!in.ok() || n != signals_.size()) return false;
+    std::string name;
+    std::vector<double> values;
+    for (auto& kv : signals_) {
+      in(name, values);
+      if (!in.ok() || name != kv.first || values.size() != kv.second->size()) return false;
+      *kv.second = values;  // same size: no reallocation, the data pointer stays
+    }
+    return true;
   }
 
  private:

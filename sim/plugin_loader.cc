@@ -68,10 +68,11 @@ std::vector<std::string> PluginLoader::DefaultSearchPath() {
 
 PluginLoader::PluginLoader(std::vector<std::string> search_path) : search_path_(std::move(search_path)) {}
 
-PluginLoader::~PluginLoader() {
-  for (auto& kv : cache_)
-    if (kv.second->handle) dlclose(kv.second->handle);
+PluginLibrary::~PluginLibrary() {
+  if (handle) dlclose(handle);
 }
+
+PluginLoader::~PluginLoader() = default;
 
 std::string PluginLoader::Resolve(const std::string& file, const std::string& base_dir) const {
   const bool is_path = file.find('/') != std::string::npos || fs::path(file).extension() == ".so";
@@ -93,23 +94,30 @@ std::string PluginLoader::Resolve(const std::string& file, const std::string& ba
                    (looked.empty() ? std::string("\n  (no folders)") : looked));
 }
 
-const PluginLibrary& PluginLoader::Load(const std::string& path) {
+std::shared_ptr<const PluginLibrary> PluginLoader::Load(const std::string& path) {
   auto it = cache_.find(path);
-  if (it != cache_.end()) return *it->second;
-  auto lib = std::make_unique<PluginLibrary>();
+  if (it != cache_.end()) return it->second;
+  auto lib = std::make_shared<PluginLibrary>();
   lib->path = path;
   lib->handle = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
   if (!lib->handle) throw InputError(path + ": cannot load plugin library: " + std::string(dlerror()));
   dlerror();
   void* sym = dlsym(lib->handle, FATHOM_PLUGIN_ENTRY_SYMBOL);
   if (!sym) {
-    dlclose(lib->handle);
     throw InputError(path + ": not a fathom plugin: it does not export '" FATHOM_PLUGIN_ENTRY_SYMBOL "'");
   }
   const fathom_plugin_desc* d = reinterpret_cast<fathom_plugin_entry_fn>(sym)();
   std::string problem;
   if (!d) {
     problem = "its entry returned no descriptor";
+  } else if (d->abi_version == 1u) {
+    problem = "it was built for plugin ABI version 1, this fathom speaks version " +
+              std::to_string(FATHOM_ABI_VERSION) +
+              ": version 2 moves every plugin's running state to the host. Rebuild it against this fathom's SDK; a "
+              "C++ plugin adds `template <class S> void State(S& s) { s(member, ...); }` listing what its Step "
+              "changes (an empty one if nothing), and Reset() becomes Reset(uint64_t seed) (often not needed any "
+              "more); a C plugin implements reset(self, seed), state_size, save_state and load_state "
+              "(<fathom/plugin.h>, docs/plugin-guide.md)";
   } else if (d->abi_version != FATHOM_ABI_VERSION) {
     problem = "it was built for plugin ABI version " + std::to_string(d->abi_version) + ", this fathom speaks version " +
               std::to_string(FATHOM_ABI_VERSION) + ": rebuild it against this fathom's SDK";
@@ -117,19 +125,17 @@ const PluginLibrary& PluginLoader::Load(const std::string& path) {
     problem = "its descriptor is " + std::to_string(d->struct_size) + " bytes, this fathom expects " +
               std::to_string(sizeof(fathom_plugin_desc)) + " (a stale or mismatched SDK header): rebuild it";
   } else if (!d->name || !*d->name || !d->version || !d->create || !d->configure || !d->step || !d->destroy ||
+             !d->reset || !d->state_size || !d->save_state || !d->load_state ||
              (d->num_params > 0 && !d->params) || d->num_params < 0) {
-    problem = "its descriptor is incomplete (name, version, create, configure, step and destroy are required)";
+    problem = "its descriptor is incomplete (name, version, create, configure, reset, step, state_size, "
+              "save_state, load_state and destroy are required)";
   } else if (d->kind < FATHOM_KIND_SENSOR || d->kind > FATHOM_KIND_ENVIRONMENT) {
     problem = "it declares an unknown kind " + std::to_string(d->kind);
   }
-  if (!problem.empty()) {
-    dlclose(lib->handle);
-    throw InputError(path + ": plugin refused: " + problem);
-  }
+  if (!problem.empty()) throw InputError(path + ": plugin refused: " + problem);
   lib->desc = d;
-  const PluginLibrary& ref = *lib;
-  cache_.emplace(path, std::move(lib));
-  return ref;
+  cache_.emplace(path, lib);
+  return lib;
 }
 
 std::vector<std::string> PluginLoader::Discover() const {

@@ -13,7 +13,14 @@
 
 namespace fathom {
 
+// A loaded library. Shared: a compiled Model holds its plugins' libraries, so
+// a library stays loaded while any model (or clone of a run) uses it, even
+// after the loader that opened it is gone.
 struct PluginLibrary {
+  PluginLibrary() = default;
+  ~PluginLibrary();  // dlclose
+  PluginLibrary(const PluginLibrary&) = delete;
+  PluginLibrary& operator=(const PluginLibrary&) = delete;
   std::string path;
   void* handle = nullptr;
   const fathom_plugin_desc* desc = nullptr;
@@ -35,14 +42,14 @@ class PluginLoader {
   // Throws InputError listing where it looked.
   std::string Resolve(const std::string& file, const std::string& base_dir) const;
   // Cached per path. Throws InputError.
-  const PluginLibrary& Load(const std::string& path);
+  std::shared_ptr<const PluginLibrary> Load(const std::string& path);
   // Every loadable-looking plugin file on the search path (first of each name).
   std::vector<std::string> Discover() const;
   const std::vector<std::string>& search_path() const { return search_path_; }
 
  private:
   std::vector<std::string> search_path_;
-  std::map<std::string, std::unique_ptr<PluginLibrary>> cache_;
+  std::map<std::string, std::shared_ptr<PluginLibrary>> cache_;
 };
 
 const char* KindName(int kind);

@@ -2,6 +2,8 @@
 
 #include <BulletCollision/CollisionShapes/btConvexHullShape.h>
 
+#include <array>
+
 #include "sim/frames.h"
 
 namespace fathom {
@@ -126,6 +128,45 @@ void RigidBody::ProjectPlanar() {
 }
 
 RigidBody::~RigidBody() { world_->removeRigidBody(body_.get()); }
+
+namespace {
+using Numbers = std::array<double, 3>;
+Numbers Put(const btVector3& v) { return {v.x(), v.y(), v.z()}; }
+btVector3 Get(const Numbers& n) { return btVector3(n[0], n[1], n[2]); }
+struct TransformNumbers {
+  Numbers rows[3], origin;
+};
+TransformNumbers Put(const btTransform& T) {
+  return {{Put(T.getBasis()[0]), Put(T.getBasis()[1]), Put(T.getBasis()[2])}, Put(T.getOrigin())};
+}
+btTransform Get(const TransformNumbers& n) {
+  btMatrix3x3 R;
+  for (int i = 0; i < 3; ++i) R[i] = Get(n.rows[i]);
+  return btTransform(R, Get(n.origin));
+}
+}  // namespace
+
+void RigidBody::SaveState(StateWriter& out) const {
+  out(Put(body_->getWorldTransform()), Put(body_->getInterpolationWorldTransform()), Put(body_->getLinearVelocity()),
+      Put(body_->getAngularVelocity()), Put(body_->getInterpolationLinearVelocity()),
+      Put(body_->getInterpolationAngularVelocity()));
+}
+
+bool RigidBody::LoadState(StateReader& in) {
+  TransformNumbers T, T_interp;
+  Numbers v, w, v_interp, w_interp;
+  in(T, T_interp, v, w, v_interp, w_interp);
+  if (!in.ok()) return false;
+  // setCenterOfMassTransform also refreshes the world inertia Bullet integrates with.
+  body_->setCenterOfMassTransform(Get(T));
+  body_->setInterpolationWorldTransform(Get(T_interp));
+  body_->setLinearVelocity(Get(v));
+  body_->setAngularVelocity(Get(w));
+  body_->setInterpolationLinearVelocity(Get(v_interp));
+  body_->setInterpolationAngularVelocity(Get(w_interp));
+  body_->clearForces();
+  return true;
+}
 
 Eigen::Matrix3d RigidBody::AttitudeNed() const {
   const Eigen::Isometry3d T_w_base = Eg(body_->getWorldTransform()) * T_com_base_;

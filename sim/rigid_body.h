@@ -18,6 +18,7 @@
 #define FATHOM_SIM_RIGID_BODY_H_
 
 #include <btBulletDynamicsCommon.h>
+#include <fathom/state.h>
 
 #include <Eigen/Dense>
 #include <memory>
@@ -55,6 +56,12 @@ class RigidBody {
   // a yaw torque into roll and pitch rates once the body is tilted by round-off,
   // and that tilt grows exponentially (1e-13 rad to 0.3 rad in 170 s for MEDUSA).
   void ProjectPlanar();
+
+  // The body's dynamic state in Bullet (centre-of-mass transform, velocities
+  // and the interpolation copies Bullet keeps): exactly what a later step
+  // reads. LoadState returns false on a truncated buffer.
+  void SaveState(StateWriter& out) const;
+  bool LoadState(StateReader& in);
 
   double mass() const { return mass_; }
   const Eigen::Vector3d& cog_frd() const { return r_g_frd_; }

@@ -1,7 +1,19 @@
-// A running world: Bullet, the vehicles, their plugin instances, the fixed
-// step phases (ARCHITECTURE.md, "The step") and the log.
+// A running world: one running state of a compiled Model (sim/model.h) and
+// the fixed step phases that advance it (docs/architecture.md, "The step").
+//
+// The state is everything that changes: the Bullet bodies, every bus, every
+// plugin instance's running state (through plugin ABI v2), the controllers'
+// held outputs, the random streams inside plugins, time, the step counter and
+// the metrics of a finished run. The model is shared and never changes, so
+// Reset, Clone and SaveState/RestoreState are cheap and exact: a reset run, a
+// clone, or a run restored mid-way and continued writes the same log rows, bit
+// for bit, as a fresh run (tests/sim/test_model_state.cc). One limit: Bullet's
+// contact cache (persistent manifolds, its warm start) is not part of the
+// state, so a run saved while two vehicles touch continues slightly differently.
 #ifndef FATHOM_SIM_SIMULATION_H_
 #define FATHOM_SIM_SIMULATION_H_
+
+#include <fathom/plugin.h>
 
 #include <cstdint>
 #include <functional>
@@ -10,16 +22,14 @@
 #include <string>
 #include <vector>
 
-#include <fathom/plugin.h>
-
+#include "sim/model.h"
 #include "sim/plugin_loader.h"
 #include "sim/world_spec.h"
 
 namespace fathom {
 
-class Vehicle;
-class PluginInstance;
 class PhysicsWorld;
+class PluginInstance;
 class Bus;
 
 struct RunStats {
@@ -30,26 +40,52 @@ struct RunStats {
 
 class Simulation {
  public:
-  // Builds Bullet, loads the models, loads and configures the plugins.
-  // Throws InputError on bad input.
+  // Compiles the world (Model::Compile) and makes its initial state with the
+  // world's seed. Throws InputError on bad input.
   Simulation(const WorldSpec& spec, PluginLoader* loader);
+  // A new initial state of a compiled model, with `seed` (the world's own seed
+  // when not given). Throws InputError if a plugin rejects its configuration.
+  explicit Simulation(std::shared_ptr<const Model> model);
+  Simulation(std::shared_ptr<const Model> model, uint64_t seed);
   ~Simulation();
   Simulation(const Simulation&) = delete;
   Simulation& operator=(const Simulation&) = delete;
 
-  // Write one CSV per vehicle into `dir` (which must exist), rows at the log rate.
+  // Back to t = 0 with world seed `seed`: bodies at their start poses, buses
+  // as configured, every plugin reset (plugin ABI v2), metrics cleared. Logs
+  // that were open are flushed and closed (they hold the episode before);
+  // OpenLogs again to log the next one. Throws PluginRuntimeError.
+  void Reset(uint64_t seed);
+  void Reset() { Reset(seed_); }
+  // An independent copy of this running state (same model): stepping either
+  // does not affect the other. The copy has no open logs.
+  std::unique_ptr<Simulation> Clone() const;
+  // The whole running state as bytes, for RestoreState on this simulation or
+  // on any other state of the same model (same world, plugins and
+  // parameters; same build of fathom and its plugins).
+  std::vector<unsigned char> SaveState() const;
+  // Throws InputError if the bytes are not a state of this model. Open logs
+  // stay open and continue with the rows after the restored time.
+  void RestoreState(const std::vector<unsigned char>& bytes);
+
+  // Write one CSV per vehicle into `dir` (which must exist), rows at the log
+  // rate from the current time on.
   void OpenLogs(const std::string& dir);
   // Runs to the world's duration. `progress(t)` is called every few thousand
-  // steps. Throws DivergedError / PluginRuntimeError; logs are flushed either way.
-  RunStats Run(const std::function<void(double t)>& progress = {});
-  // Advance one physics step (tests). Returns false at the end.
+  // steps, `after_step()` after every step. Throws DivergedError /
+  // PluginRuntimeError; logs are flushed either way.
+  RunStats Run(const std::function<void(double t)>& progress = {}, const std::function<void()>& after_step = {});
+  // Advance one physics step. Returns false at the end.
   bool Step();
   void FlushLogs();
 
-  const WorldSpec& spec() const { return spec_; }
+  const Model& model() const { return *model_; }
+  const std::shared_ptr<const Model>& shared_model() const { return model_; }
+  const WorldSpec& spec() const { return model_->spec(); }
+  uint64_t seed() const { return seed_; }
   double time() const;
   uint64_t step_count() const { return step_; }
-  uint64_t total_steps() const { return total_steps_; }
+  uint64_t total_steps() const { return model_->total_steps(); }
   int num_vehicles() const { return static_cast<int>(vehicles_.size()); }
   const std::string& vehicle_name(int i) const;
   // Current true state of vehicle i (x y z roll pitch yaw u v w p q r).
@@ -66,25 +102,32 @@ class Simulation {
   }
 
  private:
-  void RunPhase(int kind, bool last);
-  void CheckFinite(const Vehicle& v) const;
-  void Finish();
+  struct VehicleRun;
+  class Environment;
 
-  WorldSpec spec_;
+  Simulation(std::shared_ptr<const Model> model, uint64_t seed, bool echo_warnings);
+  void Load(const std::vector<unsigned char>& bytes);
+  void Build(bool echo_warnings);
+  void BuildBodies();
+  void RunPhase(int kind);
+  void CheckFinite(const VehicleRun& v) const;
+  void Finish();
+  void CloseLogs();
+
+  std::shared_ptr<const Model> model_;
+  uint64_t seed_ = 0;
   fathom_world_info world_info_{};
   std::vector<const char*> vehicle_names_;
   double time_ = 0.0;  // logged "t"
-  PluginLoader* loader_;
+  std::unique_ptr<Environment> env_;
   std::unique_ptr<PhysicsWorld> physics_;
   std::unique_ptr<Bus> world_bus_;
-  std::vector<std::unique_ptr<Vehicle>> vehicles_;
+  std::vector<std::unique_ptr<VehicleRun>> vehicles_;
   std::vector<std::unique_ptr<PluginInstance>> world_plugins_;
+  std::vector<unsigned char> configured_buses_;  // every bus right after configure (Reset restores it)
   uint64_t step_ = 0;
-  uint64_t total_steps_ = 0;
-  uint64_t log_period_ = 1;
   bool finished_ = false;
   std::map<std::string, std::map<std::string, std::map<std::string, double>>> metrics_;
-  friend class PluginInstance;
 };
 
 }  // namespace fathom

@@ -2,6 +2,7 @@
 
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
+#include <fathom/marine/gazebo_block.h>
 #include <tinyxml2.h>
 #include <urdf_parser/urdf_parser.h>
 
@@ -10,6 +11,7 @@
 #include <functional>
 
 #include "sim/error.h"
+#include "sim/frames.h"
 #include "sim/xml_error.h"
 
 namespace fathom {
@@ -125,6 +127,7 @@ VehicleModel LoadVehicleModel(const std::string& urdf_path) {
     tinyxml2::XMLPrinter printer;
     g->Accept(&printer);
     vm.gazebo_blocks.emplace_back(printer.CStr());
+    vm.gazebo_block_lines.push_back(marine::ElementLines(g));
   }
 
   urdf::ModelInterfaceSharedPtr model = urdf::parseURDFFile(vm.path);
@@ -189,6 +192,17 @@ VehicleModel LoadVehicleModel(const std::string& urdf_path) {
   if (es.eigenvalues().minCoeff() <= 0.0)
     throw InputError(vm.path, 0, "the combined inertia is not positive definite: check the <inertia> values");
   return vm;
+}
+
+std::optional<LinkFrameFrd> LinkInBodyFrd(const VehicleModel& model, const std::string& name) {
+  const auto it = model.links.find(name);
+  if (it == model.links.end()) return std::nullopt;
+  const Eigen::Matrix3d& F = frames::FrdFromFlu();
+  LinkFrameFrd f;
+  f.xyz = F * it->second.pose.translation();
+  f.R = F * it->second.pose.linear();
+  f.axis = F * it->second.axis;
+  return f;
 }
 
 }  // namespace fathom

@@ -9,6 +9,7 @@
 #include <Eigen/Dense>
 #include <Eigen/Geometry>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -47,10 +48,24 @@ struct VehicleModel {
   std::map<std::string, LinkFrame> links;
   std::map<std::string, std::string> joint_child;           // joint name -> child link
   std::vector<std::string> gazebo_blocks;                   // each <gazebo>...</gazebo>, raw XML
+  // Per block: the URDF line of each of its elements, depth first in document
+  // order (<gazebo> first), for messages (fathom::marine::ModelBlock::lines).
+  std::vector<std::vector<int>> gazebo_block_lines;
 };
 
 // Throws InputError naming the file (and line for XML errors).
 VehicleModel LoadVehicleModel(const std::string& urdf_path);
+
+// A link frame as the host gives it to plugins (fathom_link_info), body FRD
+// at the body origin: the link origin (m), the rotation link -> body FRD (the
+// link keeps its URDF axes) and the parent joint's axis (unit; zero if fixed).
+struct LinkFrameFrd {
+  Eigen::Vector3d xyz = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d axis = Eigen::Vector3d::Zero();
+};
+// Link `name` of `model` in body FRD; nullopt if the model has no such link.
+std::optional<LinkFrameFrd> LinkInBodyFrd(const VehicleModel& model, const std::string& name);
 
 }  // namespace fathom
 

@@ -13,7 +13,7 @@
 
 #include "sim/error.h"
 #include "sim/xml_error.h"
-#include "sim/suggest.h"
+#include <fathom/text.h>
 
 namespace fathom {
 namespace {
@@ -71,10 +71,8 @@ class Checker {
                 bool lo_open = false) const {
     const char* v = e->Attribute(attr);
     if (!v) return def;
-    char* end = nullptr;
-    const double x = std::strtod(v, &end);
-    while (end && (*end == ' ' || *end == '\t')) ++end;
-    if (end == v || *end != '\0' || !std::isfinite(x))
+    double x = 0.0;
+    if (!ParseNumber(v, &x))
       Fail(e, "<" + std::string(e->Name()) + " " + attr + ">: expected a number, got '" + v + "'");
     if (x < lo || x > hi || (lo_open && x == lo)) {
       std::ostringstream r;
@@ -88,21 +86,11 @@ class Checker {
     std::array<double, 3> out{};
     const char* v = e->Attribute(attr);
     if (!v) return out;
-    std::istringstream in(v);
-    std::string tok;
-    int n = 0;
-    while (in >> tok) {
-      char* end = nullptr;
-      const double x = std::strtod(tok.c_str(), &end);
-      if (*end != '\0' || !std::isfinite(x) || n >= 3) {
-        n = -1;
-        break;
-      }
-      out[n++] = x;
-    }
-    if (n != 3)
+    std::vector<double> xs;
+    if (!ParseNumbers(v, &xs) || xs.size() != 3)
       Fail(e, "<" + std::string(e->Name()) + " " + attr + ">: expected 3 numbers separated by spaces, got '" + v +
                   "'");
+    for (int i = 0; i < 3; ++i) out[i] = xs[i];
     return out;
   }
 

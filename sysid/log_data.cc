@@ -8,15 +8,25 @@
 #include <optional>
 #include <stdexcept>
 
+#include <fathom/marine/names.h>
+#include <fathom/text.h>
+
 #include "sim/error.h"
-#include "sim/suggest.h"
 #include "sysid/structure.h"
 #include "sysid/thruster_wrench.h"
 
 namespace fathom::sysid {
 namespace {
 
-const char* const kTauNames[6] = {"tau_X", "tau_Y", "tau_Z", "tau_K", "tau_M", "tau_N"};
+// The body wrench's log columns: tau_X .. tau_N.
+const std::array<std::string, 6>& TauNames() {
+  static const std::array<std::string, 6> kNames = [] {
+    std::array<std::string, 6> n;
+    for (size_t k = 0; k < 6; ++k) n[k] = std::string("tau_") + marine::kWrenchNames[k];
+    return n;
+  }();
+  return kNames;
+}
 
 std::string Trim(const std::string& s) {
   size_t b = 0, e = s.size();
@@ -52,7 +62,7 @@ void ParseColumnMapping(const std::string& arg, std::map<std::string, std::strin
   const std::string name = arg.substr(0, eq);
   std::vector<std::string> known = {"t"};
   for (const char* n : kStateNames) known.push_back(n);
-  for (const char* n : kTauNames) known.push_back(n);
+  for (const std::string& n : TauNames()) known.push_back(n);
   if (std::find(known.begin(), known.end(), name) == known.end() && !IsThrusterName(name, "thrust_") &&
       !IsThrusterName(name, "rpm_"))
     throw std::invalid_argument("--map: '" + name + "' is not a quantity identify reads" + DidYouMean(name, known) +
@@ -125,7 +135,7 @@ LogData LoadLog(const std::string& path, const LogOptions& options, const std::a
   // Input: body wrench or per-thruster thrust/RPM.
   LogInput input = options.input;
   bool has_tau = true;
-  for (int i = 0; i < 6; ++i) has_tau &= !needed_tau[i] || has(kTauNames[i]);
+  for (size_t i = 0; i < 6; ++i) has_tau &= !needed_tau[i] || has(TauNames()[i]);
   const bool have_model = !options.model_urdf.empty();
   if (input == LogInput::kAuto) {
     if (has("thrust_1") && have_model) input = LogInput::kThrust;
@@ -136,10 +146,11 @@ LogData LoadLog(const std::string& path, const LogOptions& options, const std::a
   std::vector<int> thr_col;
   std::optional<ThrusterWrench> thrusters;
   if (input == LogInput::kTau) {
-    for (int i = 0; i < 6; ++i) {
-      const std::optional<int> c =
-          needed_tau[i] ? std::optional<int>(require(kTauNames[i], "body wrench, N / N m; or use --input thrust|rpm"))
-                        : column(kTauNames[i]);
+    for (size_t i = 0; i < 6; ++i) {
+      const std::string& name = TauNames()[i];
+      const std::optional<int> c = needed_tau[i]
+                                       ? std::optional<int>(require(name, "body wrench, N / N m; or use --input thrust|rpm"))
+                                       : column(name);
       tau_col[i] = c ? *c : -1;
     }
     d.input = "tau";

@@ -16,7 +16,12 @@
 // the world file) with their initialisers as defaults; supported types are
 // double, int, bool, std::string, std::vector<double> and std::array<double, N>.
 // Optional members: `void Setup(fathom::Host&)` (after parameters are read;
-// throw to reject values), `void Reset()`.
+// throw to reject values); `template <class S> void State(S& s)` listing the
+// members Compute changes (an integral, a filter), needed only when the struct
+// is not trivially copyable (a std::string or std::vector parameter): a plain
+// struct of numbers is saved, restored and reset whole; `void Reset(uint64_t
+// seed)`, called after a reset has put every member back to its configured
+// value (required if Setup reads host.seed()).
 // `in.state` is the measured state ("state_meas"), `in.ref` / `in.ref_dot` the
 // references; `out` is the body wrench (FRD, at the origin). Only the DOFs the
 // world file gives the controller (dofs="...", default the third macro
@@ -133,6 +138,10 @@ struct HasSetup<T, std::void_t<decltype(std::declval<T&>().Setup(std::declval<Ho
 // Adapts a FATHOM_PARAMS struct with Compute() to the plugin interface.
 template <class T>
 class ControllerPlugin {
+  static_assert(!detail::HasResetNoSeed<T>::value,
+                "plugin ABI v2: a controller's Reset() is Reset(uint64_t seed) now, called after every member is "
+                "back at its configured value (often it is no longer needed at all)");
+
  public:
   static std::vector<ParamSpec> Parameters() {
     std::vector<ParamSpec> specs;
@@ -145,14 +154,25 @@ class ControllerPlugin {
     detail::ReadVisitor<T> v{params, impl_};
     T::FathomVisitParams(v);
     if constexpr (detail::HasSetup<T>::value) impl_.Setup(host);
-    configured_ = impl_;
-    state_ = reinterpret_cast<const State*>(host.Signal(FATHOM_SIG_STATE_MEAS, FATHOM_STATE_SIZE));
-    ref_ = reinterpret_cast<const State*>(host.Signal(FATHOM_SIG_REF, FATHOM_STATE_SIZE));
-    ref_dot_ = reinterpret_cast<const State*>(host.Signal(FATHOM_SIG_REF_DOT, FATHOM_STATE_SIZE));
+    state_ = reinterpret_cast<const ::fathom::State*>(host.Signal(FATHOM_SIG_STATE_MEAS, FATHOM_STATE_SIZE));
+    ref_ = reinterpret_cast<const ::fathom::State*>(host.Signal(FATHOM_SIG_REF, FATHOM_STATE_SIZE));
+    ref_dot_ = reinterpret_cast<const ::fathom::State*>(host.Signal(FATHOM_SIG_REF_DOT, FATHOM_STATE_SIZE));
   }
-  void Reset() {
-    impl_ = configured_;
-    if constexpr (detail::HasReset<T>::value) impl_.Reset();
+  // The running state: the struct's own State visitor, else the whole struct.
+  template <class S>
+  void State(S& s) {
+    if constexpr (state_detail::HasStateVisitor<T, S>::value) {
+      impl_.State(s);
+    } else {
+      static_assert(std::is_trivially_copyable_v<T>,
+                    "this controller struct is not trivially copyable (a string or vector member?): list the "
+                    "members Compute changes in template <class S> void State(S& s) { s(a, b); }");
+      s(impl_);
+    }
+  }
+  template <class U = T, class = std::enable_if_t<detail::HasResetSeed<U>::value>>
+  void Reset(uint64_t seed) {
+    impl_.Reset(seed);
   }
   void Step(const StepInfo& info) {
     Wrench out{};
@@ -163,10 +183,9 @@ class ControllerPlugin {
 
  private:
   T impl_{};
-  T configured_{};
-  const State* state_ = nullptr;
-  const State* ref_ = nullptr;
-  const State* ref_dot_ = nullptr;
+  const ::fathom::State* state_ = nullptr;
+  const ::fathom::State* ref_ = nullptr;
+  const ::fathom::State* ref_dot_ = nullptr;
 };
 
 }  // namespace fathom

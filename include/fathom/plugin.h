@@ -1,5 +1,5 @@
 /*
- * fathom plugin ABI, version 1 (plain C; no STL, no exceptions cross it).
+ * fathom plugin ABI, version 2 (plain C; no STL, no exceptions cross it).
  *
  * A plugin is a shared library exporting exactly one symbol:
  *
@@ -15,6 +15,21 @@
  * so a step costs no lookups. Everything is marine convention: world NED,
  * body FRD at the body origin, SI units, radians.
  *
+ * The host owns all running state (docs/architecture.md, "Model and state"):
+ * an instance's state is everything its step changes (integrators, filters,
+ * delay lines, random streams, accumulated metrics). Version 2 makes every
+ * plugin say how big that state is, write it out, read it back and reset it,
+ * so the host can reset a run to a new seed, clone it, or save and restore it
+ * mid-run, with logs identical to a fresh run's. What configure derives from
+ * the parameters (gains, schedules, tables) is not state: a clone is configured
+ * from the same parameters, then given the state.
+ *
+ * Changes from version 1: `reset` takes the new per-instance seed and returns
+ * a status; `state_size`, `save_state` and `load_state` are new; all of reset,
+ * state_size, save_state and load_state are required (a plugin without running
+ * state returns 0 from state_size). A version-1 plugin is refused at load time
+ * with a message saying this.
+ *
  * Most authors never see this header: <fathom/plugin.hpp> wraps it in C++.
  */
 #ifndef FATHOM_PLUGIN_H_
@@ -27,7 +42,7 @@
 extern "C" {
 #endif
 
-#define FATHOM_ABI_VERSION 1u
+#define FATHOM_ABI_VERSION 2u
 
 #if defined(_WIN32)
 #define FATHOM_EXPORT __declspec(dllexport)
@@ -35,7 +50,7 @@ extern "C" {
 #define FATHOM_EXPORT __attribute__((visibility("default")))
 #endif
 
-/* The kind fixes the step phase a plugin runs in (ARCHITECTURE.md, "The step"). */
+/* The kind fixes the step phase a plugin runs in (docs/architecture.md, "The step"). */
 typedef enum fathom_kind {
   FATHOM_KIND_SENSOR = 1,      /* phase 1: true state -> measured state          */
   FATHOM_KIND_GUIDANCE = 2,    /* phase 2: mission -> references                 */
@@ -183,12 +198,25 @@ typedef struct fathom_plugin_desc {
   void* (*create)(const fathom_host* host);
   /* Return 0 on success; nonzero after host->error. */
   int32_t (*configure)(void* self, const fathom_param* params, int32_t num_params);
-  /* Back to the state right after configure. */
-  void (*reset)(void* self);
+  /* Required. Back to the state right after configure, as if the instance
+   * had been created with per-instance seed `seed` (host->seed already holds
+   * it when this is called). Whatever configure wrote to the bus is written
+   * again here if it depends on the seed; the host restores the rest of the
+   * bus itself. Return 0; nonzero after host->error. */
+  int32_t (*reset)(void* self, uint64_t seed);
   /* Return 0 on success; nonzero after host->error stops the run. */
   int32_t (*step)(void* self, const fathom_step_info* info);
   /* End of run: report metrics. May be NULL. */
   void (*finish)(void* self);
+  /* Required. Bytes of the instance's running state now (0 if it has none). */
+  uint64_t (*state_size)(const void* self);
+  /* Required. Write exactly `size` (= state_size) bytes of running state to
+   * `out`. Return 0; nonzero after host->error. */
+  int32_t (*save_state)(const void* self, void* out, uint64_t size);
+  /* Required. Read `size` bytes written by save_state of an instance of the
+   * same plugin configured with the same parameters (the host checks that).
+   * Return 0; nonzero after host->error if the bytes do not fit. */
+  int32_t (*load_state)(void* self, const void* in, uint64_t size);
   void (*destroy)(void* self);
 } fathom_plugin_desc;
 

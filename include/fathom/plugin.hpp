@@ -1,21 +1,33 @@
-// Header-only C++ wrapper over the C plugin ABI (<fathom/plugin.h>).
+// Header-only C++ wrapper over the C plugin ABI (<fathom/plugin.h>, version 2).
 //
 // A plugin is a class with
 //   static std::vector<fathom::ParamSpec> Parameters();   // or FATHOM_PARAMS(...)
 //   void Configure(const fathom::Params& params, fathom::Host& host);
-//   void Reset();                                         // optional
+//   template <class S> void State(S& s) { s(a_, b_); }    // its running state (<fathom/state.h>)
+//   void Reset(uint64_t seed);                            // optional, see below
 //   void Step(const fathom::StepInfo& info);
 //   void Finish(fathom::Host& host);                       // optional
 // and one line registering it:
 //   FATHOM_PLUGIN(MyPlugin, "my_plugin", FATHOM_KIND_ENVIRONMENT, "1.0.0", "what it does");
-// Exceptions never cross the ABI: anything thrown from Configure or Step is
-// reported through the host with the key and line it names, and the run stops.
-// Controllers have a shorter form in <fathom/controller.h>.
+//
+// State: everything Step changes, listed once; the wrapper saves, restores
+// and resets it for the host (reset = the values right after Configure). A
+// plugin without running state writes `template <class S> void State(S&) {}`;
+// leaving State out is a compile error, so no plugin forgets it.
+// Reset(uint64_t seed) runs after the state is back at its configured values;
+// it is required when Configure reads host.seed() (re-seed the random streams
+// from the new seed there), and refused at configure time when missing.
+//
+// Exceptions never cross the ABI: anything thrown from Configure, Reset or Step
+// is reported through the host with the key and line it names, and the run
+// stops. Controllers have a shorter form in <fathom/controller.h>.
 #ifndef FATHOM_PLUGIN_HPP_
 #define FATHOM_PLUGIN_HPP_
 
 #include <fathom/plugin.h>
 #include <fathom/signals.h>
+#include <fathom/state.h>
+#include <fathom/text.h>
 
 #include <algorithm>
 #include <array>
@@ -76,61 +88,11 @@ inline ParamSpec RequiredParam(std::string name, std::string type, std::string u
   return s;
 }
 
-// " (did you mean 'x'?)" for a near miss among `choices` (edit distance), else
-// " (expected one of 'a', 'b', ...)": for plugins' own error messages.
-inline std::string DidYouMean(const std::string& word, const std::vector<std::string>& choices) {
-  std::string best;
-  size_t best_d = word.size() + 1;
-  for (const std::string& c : choices) {
-    std::vector<size_t> prev(c.size() + 1), cur(c.size() + 1);
-    for (size_t j = 0; j <= c.size(); ++j) prev[j] = j;
-    for (size_t i = 1; i <= word.size(); ++i) {
-      cur[0] = i;
-      for (size_t j = 1; j <= c.size(); ++j)
-        cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (word[i - 1] == c[j - 1] ? 0 : 1)});
-      std::swap(prev, cur);
-    }
-    if (prev[c.size()] < best_d) {
-      best_d = prev[c.size()];
-      best = c;
-    }
-  }
-  if (!best.empty() && best_d <= std::max<size_t>(2, word.size() / 3)) return " (did you mean '" + best + "'?)";
-  std::string list;
-  for (size_t i = 0; i < choices.size(); ++i) list += (i ? ", '" : "'") + choices[i] + "'";
-  return choices.empty() ? "" : " (expected one of " + list + ")";
-}
-
 inline std::string FormatDouble(double v) {
   char buf[32];
   auto r = std::to_chars(buf, buf + sizeof buf, v);
   return std::string(buf, r.ptr);
 }
-
-namespace detail {
-inline bool ParseDouble(const std::string& s, double* out) {
-  const char* b = s.c_str();
-  while (*b == ' ' || *b == '\t' || *b == '\n' || *b == '\r') ++b;
-  if (*b == '\0') return false;
-  char* end = nullptr;
-  double v = std::strtod(b, &end);
-  while (*end == ' ' || *end == '\t' || *end == '\n' || *end == '\r') ++end;
-  if (*end != '\0' || !std::isfinite(v)) return false;
-  *out = v;
-  return true;
-}
-inline bool ParseVector(const std::string& s, std::vector<double>* out) {
-  out->clear();
-  std::istringstream in(s);
-  std::string tok;
-  while (in >> tok) {
-    double v;
-    if (!ParseDouble(tok, &v)) return false;
-    out->push_back(v);
-  }
-  return true;
-}
-}  // namespace detail
 
 // The parameters of one plugin element, flattened (see fathom_param).
 class Params {
@@ -160,8 +122,7 @@ class Params {
     const Entry* e = Find(key);
     if (!e) return def;
     double v;
-    if (!detail::ParseDouble(e->value, &v))
-      throw ParamError(key, e->line, "expected a number, got '" + e->value + "'");
+    if (!ParseNumber(e->value, &v)) throw ParamError(key, e->line, "expected a number, got '" + e->value + "'");
     return v;
   }
   double RequiredDouble(const std::string& key) const {
@@ -169,9 +130,10 @@ class Params {
     return Double(key, 0.0);
   }
   int Int(const std::string& key, int def) const {
-    double v = Double(key, def);
-    if (v != std::floor(v) || std::fabs(v) > 2e9)
-      throw ParamError(key, Line(key), "expected an integer, got '" + String(key) + "'");
+    const Entry* e = Find(key);
+    if (!e) return def;
+    long v = 0;
+    if (!ParseInteger(e->value, &v)) throw ParamError(key, e->line, "expected an integer, got '" + e->value + "'");
     return static_cast<int>(v);
   }
   bool Bool(const std::string& key, bool def) const {
@@ -186,7 +148,7 @@ class Params {
     const Entry* e = Find(key);
     if (!e) return def;
     std::vector<double> v;
-    if (!detail::ParseVector(e->value, &v) || v.empty())
+    if (!ParseNumbers(e->value, &v) || v.empty())
       throw ParamError(key, e->line, "expected numbers separated by spaces, got '" + e->value + "'");
     if (size > 0 && static_cast<int>(v.size()) != size)
       throw ParamError(key, e->line,
@@ -291,7 +253,13 @@ class Host {
     }
     return out;
   }
-  uint64_t seed() const { return h_->seed; }
+  // The per-instance seed (derived from the world seed). A plugin that reads
+  // it in Configure must define Reset(uint64_t seed) to re-seed from it.
+  uint64_t seed() const {
+    seed_read_ = true;
+    return h_->seed;
+  }
+  bool seed_read() const { return seed_read_; }
   // Update period in seconds (1/rate, or the physics step).
   double period() const { return h_->period; }
   bool owns(int dof) const { return h_->owned[dof] != 0; }
@@ -301,6 +269,7 @@ class Host {
 
  private:
   const fathom_host* h_;
+  mutable bool seed_read_ = false;
 };
 
 struct StepInfo {
@@ -310,116 +279,9 @@ struct StepInfo {
   double* wrench_out;  // controllers only
 };
 
-namespace detail {
-
-template <class T, class = void>
-struct HasReset : std::false_type {};
-template <class T>
-struct HasReset<T, std::void_t<decltype(std::declval<T&>().Reset())>> : std::true_type {};
-template <class T, class = void>
-struct HasFinish : std::false_type {};
-template <class T>
-struct HasFinish<T, std::void_t<decltype(std::declval<T&>().Finish(std::declval<Host&>()))>>
-    : std::true_type {};
-
-template <class T>
-struct Instance {
-  explicit Instance(const fathom_host* h) : host(h) {}
-  Host host;
-  T plugin;
-};
-
-inline void Report(const Host& host, const char* key, int line, const char* message) {
-  host.raw()->error(host.raw()->ctx, key, line, message);
-}
-
-template <class T>
-struct Adapter {
-  static void* Create(const fathom_host* h) {
-    try {
-      return new Instance<T>(h);
-    } catch (const std::exception& e) {
-      h->error(h->ctx, nullptr, 0, e.what());
-      return nullptr;
-    }
-  }
-  static int32_t Configure(void* self, const fathom_param* p, int32_t n) {
-    auto* in = static_cast<Instance<T>*>(self);
-    try {
-      in->plugin.Configure(Params(p, n), in->host);
-      return 0;
-    } catch (const ParamError& e) {
-      Report(in->host, e.key().c_str(), e.line(), e.what());
-    } catch (const std::exception& e) {
-      Report(in->host, nullptr, 0, e.what());
-    }
-    return 1;
-  }
-  static void Reset(void* self) {
-    if constexpr (HasReset<T>::value) static_cast<Instance<T>*>(self)->plugin.Reset();
-  }
-  static int32_t Step(void* self, const fathom_step_info* info) {
-    auto* in = static_cast<Instance<T>*>(self);
-    try {
-      in->plugin.Step(StepInfo{info->t, info->dt, info->step, info->wrench_out});
-      return 0;
-    } catch (const std::exception& e) {
-      Report(in->host, nullptr, 0, e.what());
-    }
-    return 1;
-  }
-  static void Finish(void* self) {
-    if constexpr (HasFinish<T>::value) {
-      auto* in = static_cast<Instance<T>*>(self);
-      try {
-        in->plugin.Finish(in->host);
-      } catch (const std::exception& e) {
-        Report(in->host, nullptr, 0, e.what());
-      }
-    }
-  }
-  static void Destroy(void* self) { delete static_cast<Instance<T>*>(self); }
-};
-
-// Owns the strings behind a descriptor's param table.
-struct DescStorage {
-  std::vector<ParamSpec> specs;
-  std::vector<fathom_param_info> infos;
-  fathom_plugin_desc desc{};
-};
-
-template <class T>
-const fathom_plugin_desc* Describe(const char* name, int kind, const char* version, const char* summary,
-                                   const char* default_dofs, std::vector<ParamSpec> (*params)()) {
-  static DescStorage* storage = [&] {
-    auto* s = new DescStorage;  // lives as long as the library
-    s->specs = params();
-    for (const ParamSpec& p : s->specs)
-      s->infos.push_back({p.name.c_str(), p.type.c_str(), p.size,
-                          p.required ? nullptr : p.default_value.c_str(), p.unit.c_str(), p.help.c_str()});
-    fathom_plugin_desc& d = s->desc;
-    d.abi_version = FATHOM_ABI_VERSION;
-    d.struct_size = sizeof(fathom_plugin_desc);
-    d.name = name;
-    d.version = version;
-    d.kind = kind;
-    d.summary = summary;
-    d.default_dofs = default_dofs;
-    d.params = s->infos.data();
-    d.num_params = static_cast<int32_t>(s->infos.size());
-    d.create = &Adapter<T>::Create;
-    d.configure = &Adapter<T>::Configure;
-    d.reset = &Adapter<T>::Reset;
-    d.step = &Adapter<T>::Step;
-    d.finish = &Adapter<T>::Finish;
-    d.destroy = &Adapter<T>::Destroy;
-    return s;
-  }();
-  return &storage->desc;
-}
-
-}  // namespace detail
 }  // namespace fathom
+
+#include <fathom/detail/plugin_adapter.h>
 
 // Register a plugin class (one per shared library). Controllers give the DOFs
 // they own when the world file does not say (e.g. "all", "z", "u v yaw").

@@ -27,13 +27,27 @@ std::string World(const std::string& plugins, const std::string& physics = "step
 
 TEST(PluginLoader, LoadsBuiltInPluginWithDescriptor) {
   PluginLoader loader(testing::TestSearchPath());
-  const PluginLibrary& lib = loader.Load(loader.Resolve("scripted_wrench", "/"));
-  EXPECT_STREQ(lib.desc->name, "scripted_wrench");
-  EXPECT_EQ(lib.desc->kind, FATHOM_KIND_CONTROLLER);
-  EXPECT_EQ(lib.desc->abi_version, FATHOM_ABI_VERSION);
-  EXPECT_GT(lib.desc->num_params, 10);
+  const auto lib = loader.Load(loader.Resolve("scripted_wrench", "/"));
+  EXPECT_STREQ(lib->desc->name, "scripted_wrench");
+  EXPECT_EQ(lib->desc->kind, FATHOM_KIND_CONTROLLER);
+  EXPECT_EQ(lib->desc->abi_version, FATHOM_ABI_VERSION);
+  EXPECT_EQ(FATHOM_ABI_VERSION, 2u);
+  EXPECT_GT(lib->desc->num_params, 10);
+  // Every version-2 entry point is there.
+  EXPECT_TRUE(lib->desc->reset && lib->desc->state_size && lib->desc->save_state && lib->desc->load_state);
   // Cached: loading again gives the same library.
-  EXPECT_EQ(&lib, &loader.Load(loader.Resolve("scripted_wrench", "/")));
+  EXPECT_EQ(lib, loader.Load(loader.Resolve("scripted_wrench", "/")));
+}
+
+TEST(PluginLoader, RefusesAVersion1PluginSayingWhatToChange) {
+  PluginLoader loader(std::vector<std::string>{});
+  const std::string path = TestPlugin("test_abi_v1");
+  const std::string msg = Catch([&] { loader.Load(path); });
+  EXPECT_NE(msg.find(path), std::string::npos) << msg;
+  EXPECT_NE(msg.find("ABI version 1,"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("void State(S& s)"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("Reset(uint64_t seed)"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("state_size, save_state and load_state"), std::string::npos) << msg;
 }
 
 TEST(PluginLoader, RefusesAbiVersionMismatchNamingTheFile) {
@@ -177,6 +191,26 @@ TEST(PluginHost, LinksAndLogColumnsReachPlugins) {
   EXPECT_EQ(cols.back(), "probe_link_x");
   const std::string msg = Catch([&] { BuildWorld(World("<plugin file=\"test_probe\" link=\"thruster9\"/>")); });
   EXPECT_NE(msg.find("no link 'thruster9'"), std::string::npos) << msg;
+}
+
+TEST(PluginHost, APluginReadingTheSeedWithoutResetSeedIsRefused) {
+  const std::string msg = Catch([&] { BuildWorld(World("<plugin file=\"" + TestPlugin("test_seed_no_reset") + "\"/>")); });
+  EXPECT_NE(msg.find("world.world:5:"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("host.seed()"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("Reset(uint64_t seed)"), std::string::npos) << msg;
+}
+
+TEST(PluginHost, AResetGivesPluginsTheNewSeedsAndTheirConfiguredState) {
+  const auto metrics_of = [](Simulation& sim) { return sim.metrics().at("rov").at("test_probe"); };
+  auto seven = BuildWorld(World("<plugin file=\"test_probe\"/>"), {{"seed", "7"}});
+  seven.sim->Run();
+  auto b = BuildWorld(World("<plugin file=\"test_probe\"/>"), {{"seed", "3"}});
+  for (int i = 0; i < 400; ++i) b.sim->Step();
+  b.sim->Reset(7);
+  b.sim->Run();
+  // seed_mod follows the new per-instance seed; the step count starts again from 0.
+  EXPECT_EQ(metrics_of(*b.sim), metrics_of(*seven.sim));
+  EXPECT_EQ(metrics_of(*b.sim).at("steps"), 1001.0);
 }
 
 TEST(PluginHost, SeedsAreStablePerInstanceAndDifferBetweenInstances) {

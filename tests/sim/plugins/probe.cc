@@ -34,6 +34,12 @@ class Probe {
     seed_ = static_cast<double>(host.seed() % 1000000);
     period_ = host.period();
   }
+  // The step count; seed_mod follows the seed a reset gives.
+  template <class S>
+  void State(S& s) {
+    s(count_);
+  }
+  void Reset(uint64_t seed) { seed_ = static_cast<double>(seed % 1000000); }
   void Step(const fathom::StepInfo& info) {
     if (fail_at_ >= 0 && info.t >= fail_at_) throw std::runtime_error("failing on purpose");
     for (int i = 0; i < 6; ++i) out_[i] += wrench_[i];

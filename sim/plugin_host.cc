@@ -1,0 +1,300 @@
+#include "sim/plugin_host.h"
+
+#include <fathom/text.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <iostream>
+#include <set>
+
+#include "sim/bus.h"
+#include "sim/error.h"
+#include "sim/frames.h"
+
+namespace fathom {
+namespace {
+
+PluginInstance* Self(void* ctx) { return static_cast<PluginInstance*>(ctx); }
+
+std::string FormatTime(double t) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", t);
+  return buf;
+}
+
+}  // namespace
+
+PluginInstance::PluginInstance(const Model& model, const PluginModel& plugin, PluginEnvironment* env,
+                               const fathom_world_info* world, uint64_t seed)
+    : model_(model),
+      plugin_(plugin),
+      vehicle_(plugin.vehicle >= 0 ? &model.vehicles()[static_cast<size_t>(plugin.vehicle)] : nullptr),
+      env_(env),
+      desc_(plugin.library->desc) {
+  std::memset(&host_, 0, sizeof host_);
+  host_.struct_size = sizeof host_;
+  host_.ctx = this;
+  host_.world = world;
+  host_.vehicle = vehicle_ ? &vehicle_->info : nullptr;
+  host_.seed = Model::InstanceSeed(seed, plugin.scope);
+  for (int k = 0; k < 6; ++k) host_.owned[k] = plugin.owned[k];
+  host_.signal = &SignalCb;
+  host_.signal_size = &SignalSizeCb;
+  host_.log_column = &LogColumnCb;
+  host_.metric = &MetricCb;
+  host_.error = &ErrorCb;
+  host_.warn = &WarnCb;
+  host_.link = &LinkCb;
+  host_.joint_child = &JointChildCb;
+  host_.model_block = &ModelBlockCb;
+  host_.collision = &CollisionCb;
+  host_.period = static_cast<double>(plugin.period) * model.spec().step;
+}
+
+PluginInstance::~PluginInstance() {
+  if (self_) desc_->destroy(self_);
+}
+
+const std::string& PluginInstance::VehicleName() const {
+  static const std::string kWorld;
+  return vehicle_ ? vehicle_->spec.name : kWorld;
+}
+
+std::string PluginInstance::Label() const { return plugin_.Label(VehicleName()); }
+
+void PluginInstance::Configure() {
+  const std::string& file = model_.spec().path;
+  const PluginSpec& spec = plugin_.spec;
+  std::vector<std::string> names;
+  for (int i = 0; i < desc_->num_params; ++i) names.emplace_back(desc_->params[i].name);
+  std::set<std::string> given;
+  for (const ParamEntry& p : spec.params) {
+    const fathom_param_info* info = nullptr;
+    bool group = false;  // an empty element <g/> whose declared keys are "g.*"
+    for (int i = 0; i < desc_->num_params; ++i) {
+      if (p.key == desc_->params[i].name) info = &desc_->params[i];
+      group |= p.value.empty() && std::strncmp(desc_->params[i].name, (p.key + ".").c_str(), p.key.size() + 1) == 0;
+    }
+    if (!info && group) continue;
+    if (!info) throw InputError(file, p.line, Label() + ": unknown parameter '" + p.key + "'" + DidYouMean(p.key, names));
+    CheckType(*info, p);
+    given.insert(p.key);
+  }
+  for (int i = 0; i < desc_->num_params; ++i) {
+    const fathom_param_info& info = desc_->params[i];
+    if (!info.default_value && std::strchr(info.name, '.') == nullptr && !given.count(info.name))
+      throw InputError(file, spec.line, Label() + ": missing required parameter '" + info.name + "' (" + info.type +
+                                            ", " + info.help + ")");
+  }
+  self_ = desc_->create(&host_);
+  if (!self_) ThrowErrors("could not be created");
+  std::vector<fathom_param> raw;
+  for (const ParamEntry& p : spec.params) raw.push_back({p.key.c_str(), p.value.c_str(), p.line, p.index});
+  if (desc_->configure(self_, raw.data(), static_cast<int32_t>(raw.size())) != 0 || !errors_.empty())
+    ThrowErrors("rejected its configuration");
+}
+
+std::string PluginInstance::RuntimeMessage(const std::string& what) const {
+  std::string msg = model_.spec().path + ": " + Label() + " " + what;
+  for (const std::string& e : errors_) msg += ": " + e;
+  return msg;
+}
+
+void PluginInstance::Step(double t, uint64_t step) {
+  fathom_step_info info{t, static_cast<double>(plugin_.period) * model_.spec().step, step,
+                        desc_->kind == FATHOM_KIND_CONTROLLER ? wrench_out_ : nullptr};
+  if (desc_->step(self_, &info) != 0 || !errors_.empty())
+    throw PluginRuntimeError(RuntimeMessage("failed at t=" + FormatTime(t) + " s"));
+}
+
+void PluginInstance::Reset(uint64_t world_seed) {
+  host_.seed = Model::InstanceSeed(world_seed, plugin_.scope);
+  std::memset(wrench_out_, 0, sizeof wrench_out_);
+  if (desc_->reset(self_, host_.seed) != 0 || !errors_.empty())
+    throw PluginRuntimeError(RuntimeMessage("failed to reset"));
+}
+
+void PluginInstance::Finish() {
+  if (self_ && desc_->finish) desc_->finish(self_);
+}
+
+void PluginInstance::SaveState(StateWriter& out) const {
+  const uint64_t n = desc_->state_size(self_);
+  scratch_.assign(static_cast<size_t>(n), 0);
+  if (desc_->save_state(self_, scratch_.data(), n) != 0)
+    throw PluginRuntimeError(RuntimeMessage("could not save its state"));
+  out(wrench_out_, scratch_);
+}
+
+void PluginInstance::LoadState(StateReader& in) {
+  in(wrench_out_, scratch_);
+  if (!in.ok()) throw InputError("saved state: truncated at " + Label());
+  if (desc_->load_state(self_, scratch_.data(), scratch_.size()) != 0 || !errors_.empty()) {
+    std::string msg = "saved state: " + Label() + " refused its state";
+    for (const std::string& e : errors_) msg += ": " + e;
+    errors_.clear();
+    error_prefixes_.clear();
+    throw InputError(msg);
+  }
+}
+
+void PluginInstance::CheckType(const fathom_param_info& info, const ParamEntry& p) const {
+  const std::string type = info.type ? info.type : "string";
+  std::string expected;
+  if (type == "double") {
+    double v = 0.0;
+    if (!ParseNumber(p.value, &v)) expected = "a number";
+  } else if (type == "int") {
+    long v = 0;
+    if (!ParseInteger(p.value, &v)) expected = "an integer";
+  } else if (type == "bool") {
+    if (p.value != "true" && p.value != "false" && p.value != "1" && p.value != "0") expected = "true or false";
+  } else if (type == "vector") {
+    std::vector<double> v;
+    if (!ParseNumbers(p.value, &v) || v.empty() || (info.size > 0 && static_cast<int>(v.size()) != info.size))
+      expected = info.size > 0 ? std::to_string(info.size) + " numbers separated by spaces"
+                               : "numbers separated by spaces";
+  }
+  if (!expected.empty())
+    throw InputError(model_.spec().path, p.line,
+                     Label() + ": parameter '" + p.key + "': expected " + expected + ", got '" + p.value + "'");
+}
+
+void PluginInstance::ThrowErrors(const std::string& what) {
+  if (errors_.empty()) throw InputError(model_.spec().path, plugin_.spec.line, Label() + " " + what);
+  std::string msg = error_prefixes_.front() + Label() + ": " + errors_.front();
+  for (size_t i = 1; i < errors_.size(); ++i) msg += "\n" + error_prefixes_[i] + Label() + ": " + errors_[i];
+  throw InputError(msg);
+}
+
+void PluginInstance::AddError(const char* key, int line, const std::string& message) {
+  std::string m;
+  if (key && *key) m = "parameter '" + std::string(key) + "': ";
+  m += message;
+  int l = line;
+  if (l <= 0 && key)
+    for (const ParamEntry& p : plugin_.spec.params)
+      if (p.key == key) {
+        l = p.line;
+        break;
+      }
+  if (l <= 0) l = plugin_.spec.line;
+  errors_.push_back(m);
+  error_prefixes_.push_back(InputError::Where(model_.spec().path, l));
+}
+
+double* PluginInstance::SignalCb(void* ctx, const char* name, int32_t size) {
+  PluginInstance* self = Self(ctx);
+  std::string n = name ? name : "";
+  Bus* bus = self->env_->ResolveBus(self->plugin_.vehicle, &n);
+  if (!bus || size <= 0) {
+    self->AddError(nullptr, 0, "no bus for signal '" + std::string(name ? name : "") + "'");
+    return nullptr;
+  }
+  double* p = bus->Get(n, size);
+  if (!p)
+    self->AddError(nullptr, 0,
+                   "signal '" + n + "' has " + std::to_string(bus->Size(n)) + " elements, asked for " + std::to_string(size));
+  return p;
+}
+
+int32_t PluginInstance::SignalSizeCb(void* ctx, const char* name) {
+  PluginInstance* self = Self(ctx);
+  std::string n = name ? name : "";
+  Bus* bus = self->env_->ResolveBus(self->plugin_.vehicle, &n);
+  return bus ? bus->Size(n) : -1;
+}
+
+int32_t PluginInstance::LogColumnCb(void* ctx, const char* name, const double* value) {
+  PluginInstance* self = Self(ctx);
+  return self->env_->AddLogColumn(self->plugin_.vehicle, name ? name : "", value) ? 0 : 1;
+}
+
+void PluginInstance::MetricCb(void* ctx, const char* name, double value) {
+  PluginInstance* self = Self(ctx);
+  self->env_->ReportMetric(self->plugin_.vehicle, self->plugin_.spec.name, name ? name : "", value);
+}
+
+void PluginInstance::ErrorCb(void* ctx, const char* key, int32_t line, const char* message) {
+  Self(ctx)->AddError(key, line, message ? message : "error");
+}
+
+void PluginInstance::WarnCb(void* ctx, const char* message) {
+  PluginInstance* self = Self(ctx);
+  if (self->env_->EchoWarnings())
+    std::cerr << "fathom: warning: " << self->Label() << ": " << (message ? message : "") << "\n";
+}
+
+int32_t PluginInstance::LinkCb(void* ctx, const char* link_name, fathom_link_info* out) {
+  const VehicleEntry* v = Self(ctx)->vehicle_;
+  if (!v || !link_name || !out) return 0;
+  auto it = v->model.links.find(link_name);
+  if (it == v->model.links.end()) return 0;
+  const Eigen::Matrix3d& F = frames::FrdFromFlu();
+  const Eigen::Vector3d p = F * it->second.pose.translation();
+  const Eigen::Matrix3d R = F * it->second.pose.linear();
+  const Eigen::Vector3d a = F * it->second.axis;
+  for (int i = 0; i < 3; ++i) {
+    out->xyz[i] = p[i];
+    out->axis[i] = a[i];
+    for (int j = 0; j < 3; ++j) out->R[3 * i + j] = R(i, j);
+  }
+  return 1;
+}
+
+const char* PluginInstance::JointChildCb(void* ctx, const char* joint) {
+  const VehicleEntry* v = Self(ctx)->vehicle_;
+  if (!v || !joint) return nullptr;
+  auto it = v->model.joint_child.find(joint);
+  return it == v->model.joint_child.end() ? nullptr : it->second.c_str();
+}
+
+const char* PluginInstance::ModelBlockCb(void* ctx, int32_t index) {
+  const VehicleEntry* v = Self(ctx)->vehicle_;
+  if (!v || index < 0 || index >= static_cast<int32_t>(v->model.gazebo_blocks.size())) return nullptr;
+  return v->model.gazebo_blocks[static_cast<size_t>(index)].c_str();
+}
+
+int32_t PluginInstance::CollisionCb(void* ctx, int32_t index, fathom_shape_info* out) {
+  PluginInstance* self = Self(ctx);
+  const VehicleEntry* v = self->vehicle_;
+  if (!v || !out || index < 0 || index >= static_cast<int32_t>(v->model.collisions.size())) return 0;
+  const Shape& s = v->model.collisions[static_cast<size_t>(index)];
+  const Eigen::Matrix3d& F = frames::FrdFromFlu();
+  // The shape's own frame keeps its URDF axes; its pose is expressed in FRD.
+  const Eigen::Vector3d p = F * s.pose.translation();
+  const Eigen::Matrix3d R = F * s.pose.linear();
+  std::memset(out, 0, sizeof *out);
+  switch (s.type) {
+    case Shape::Type::kBox:
+      out->type = FATHOM_SHAPE_BOX;
+      for (int i = 0; i < 3; ++i) out->size[i] = s.box_size[i];
+      break;
+    case Shape::Type::kCylinder:
+      out->type = FATHOM_SHAPE_CYLINDER;
+      out->size[0] = s.radius;
+      out->size[1] = s.length;
+      break;
+    case Shape::Type::kSphere:
+      out->type = FATHOM_SHAPE_SPHERE;
+      out->size[0] = s.radius;
+      break;
+    case Shape::Type::kMesh: {
+      out->type = FATHOM_SHAPE_MESH;
+      auto& buf = self->mesh_buffers_[index];
+      buf.clear();
+      for (const Eigen::Vector3d& q : s.vertices) buf.insert(buf.end(), {q.x(), q.y(), q.z()});
+      out->num_vertices = static_cast<int32_t>(s.vertices.size());
+      out->vertices = buf.data();
+      break;
+    }
+  }
+  for (int i = 0; i < 3; ++i) {
+    out->xyz[i] = p[i];
+    for (int j = 0; j < 3; ++j) out->R[3 * i + j] = R(i, j);
+  }
+  return 1;
+}
+
+}  // namespace fathom
