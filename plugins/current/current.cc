@@ -135,7 +135,8 @@ class Current {
 
     const int seed = params.Int("seed", 0);
     params.Check(seed >= 0, "seed", "an integer >= 0");
-    model_ = fathom::current::CurrentModel(c, seed > 0 ? static_cast<uint64_t>(seed) : host.seed());
+    own_seed_ = seed > 0;
+    model_ = fathom::current::CurrentModel(c, own_seed_ ? static_cast<uint64_t>(seed) : host.seed());
 
     // One current per world: a second plugin would overwrite the first.
     double* count = host.Signal("current_plugins", 1);
@@ -164,7 +165,18 @@ class Current {
       }
   }
 
-  void Reset() { model_.Reset(); }
+  // The processes and their random stream; the logged NED current of each
+  // vehicle, which holds between updates with a rate=.
+  template <class S>
+  void State(S& s) {
+    s(model_);
+    for (Target& t : targets_) s(t.ned);
+  }
+
+  // seed="0" draws from the host's per-instance seed: the new one from now on.
+  void Reset(uint64_t seed) {
+    if (!own_seed_) model_.Reseed(seed);
+  }
 
   void Step(const fathom::StepInfo& info) {
     for (Target& t : targets_) {
@@ -187,6 +199,7 @@ class Current {
     std::array<double, 3> ned{};
   };
   fathom::current::CurrentModel model_;
+  bool own_seed_ = false;  // seed= given: the host seed is not used
   std::vector<Target> targets_;
 };
 

@@ -101,6 +101,11 @@ class GaussMarkov {
   double mean() const { return mean_; }
   void set_value(double v) { value_ = std::clamp(v, min_, max_); }
   void Reset() { value_ = mean_; }
+  // Running state: the value (the rest is configuration).
+  template <class S>
+  void State(S& s) {
+    s(value_);
+  }
   // sigma^2 / (2 mu): the variance the unbounded process settles to (inf for mu = 0).
   double StationaryVariance() const { return mu_ > 0 ? sigma_ * sigma_ / (2.0 * mu_) : kInf; }
 
@@ -192,6 +197,16 @@ class CurrentModel {
   void Reset() {
     gauss_.Seed(seed_);
     for (GaussMarkov& g : gm_) g.Reset();
+  }
+  // Another seed for the noise from now on (Reset replays it).
+  void Reseed(uint64_t seed) {
+    seed_ = seed;
+    gauss_.Seed(seed_);
+  }
+  // Running state: the random stream and the three processes.
+  template <class S>
+  void State(S& s) {
+    s(gauss_, gm_[0], gm_[1], gm_[2]);
   }
 
   // Move the processes on by h seconds (three draws, always).

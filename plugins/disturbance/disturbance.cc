@@ -2,6 +2,7 @@
 #include <fathom/plugin.hpp>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <string>
@@ -117,12 +118,14 @@ class DisturbancePlugin {
     static const char* const kCols[6] = {"dist_X", "dist_Y", "dist_Z", "dist_K", "dist_M", "dist_N"};
     const fathom_host* h = host.raw();
     for (int i = 0; i < 6; ++i) h->log_column(h->ctx, (prefix + kCols[i]).c_str(), total_ + i);
-    last_.setZero();
+    last_.fill(0.0);
   }
 
-  void Reset() {
-    for (int i = 0; i < 6; ++i) total_[i] -= last_[i];
-    last_.setZero();
+  // What this disturbance added to the vehicle's running sum last step (the
+  // sum itself is on the bus, which the host saves and restores).
+  template <class S>
+  void State(S& s) {
+    s(last_);
   }
 
   void Step(const fathom::StepInfo& info) {
@@ -134,8 +137,8 @@ class DisturbancePlugin {
     for (int i = 0; i < 6; ++i) {
       wrench_[i] += w[i];
       total_[i] += w[i] - last_[i];
+      last_[i] = w[i];
     }
-    last_ = w;
   }
 
  private:
@@ -144,7 +147,7 @@ class DisturbancePlugin {
   const double* state_ = nullptr;
   double* wrench_ = nullptr;
   double* total_ = nullptr;
-  Vector6d last_ = Vector6d::Zero();
+  std::array<double, 6> last_{};
 };
 
 }  // namespace

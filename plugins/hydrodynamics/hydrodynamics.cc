@@ -49,7 +49,7 @@ class Hydrodynamics {
         const std::string where = std::string(v->model_path) + ": Hydrodynamics block: <" + e.name + ">";
         if (known.count(e.name)) {
           double x;
-          if (!fathom::detail::ParseDouble(e.text, &x))
+          if (!fathom::ParseNumber(e.text, &x))
             throw std::runtime_error(where + ": expected a number, got '" + e.text + "'");
           named[e.name] = x;
         } else if (e.name == "disable_added_mass") {
@@ -89,6 +89,10 @@ class Hydrodynamics {
     current_ = host.Signal(FATHOM_SIG_CURRENT, 6);
     wrench_ = host.Signal(FATHOM_SIG_WRENCH, 6);
   }
+
+  // The force is a function of the bus state alone: no running state.
+  template <class S>
+  void State(S&) {}
 
   void Step(const fathom::StepInfo&) {
     fathom::math::Vector6d nu, nu_c;

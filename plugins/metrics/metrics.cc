@@ -81,6 +81,12 @@ class Metrics {
       if (vars_[i].tracked) host.LogColumn(std::string("m_err_") + kVars[i], &vars_[i].err);
   }
 
+  // Everything accumulated for the summary, and the logged values.
+  template <class S>
+  void State(S& s) {
+    s(vars_, chatter_, sat_time_, sat_any_, sat_count_);
+  }
+
   void Step(const fathom::StepInfo& info) {
     const double t = info.t;
     const bool on = t >= from_ - 1e-12;
@@ -170,6 +176,11 @@ class Metrics {
     std::vector<double> win_t, win_d;
     std::vector<m::StepResult> results;
     std::vector<double> step_times;
+    // All but `tracked` (configured) changes during the run.
+    template <class S>
+    void State(S& s) {
+      s(active, err, stats, has_prev, prev_ref, open, step_t0, step_size, win_t, win_d, results, step_times);
+    }
   };
 
   void CloseStep(Var* v) {

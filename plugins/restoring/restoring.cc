@@ -37,12 +37,12 @@ class Restoring {
         const std::string where = std::string(v->model_path) + ": fathom::Restoring block: <" + e.name + ">";
         if (e.name == "volume" || e.name == "displaced_mass") {
           double x;
-          if (!fathom::detail::ParseDouble(e.text, &x) || x < 0)
+          if (!fathom::ParseNumber(e.text, &x) || x < 0)
             throw std::runtime_error(where + ": expected a number >= 0, got '" + e.text + "'");
           volume = e.name == "volume" ? x : x / rho;
         } else if (e.name == "center_of_buoyancy") {
           std::vector<double> c;
-          if (!fathom::detail::ParseVector(e.text, &c) || c.size() != 3)
+          if (!fathom::ParseNumbers(e.text, &c) || c.size() != 3)
             throw std::runtime_error(where + ": expected 3 numbers (base_link FLU, m), got '" + e.text + "'");
           cob_flu = Eigen::Vector3d(c[0], c[1], c[2]);
         } else {
@@ -94,6 +94,13 @@ class Restoring {
     state_ = host.Signal(FATHOM_SIG_STATE, FATHOM_STATE_SIZE);
     wrench_ = host.Signal(FATHOM_SIG_WRENCH, 6);
     host.LogColumn("submerged", &fraction_);
+  }
+
+  // The wrench is a function of the bus state alone. fraction_ is listed for
+  // its log column: with a rate= it holds between updates and is logged then.
+  template <class S>
+  void State(S& s) {
+    s(fraction_);
   }
 
   void Step(const fathom::StepInfo&) {

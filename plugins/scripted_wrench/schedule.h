@@ -137,6 +137,8 @@ class Schedule {
  public:
   void Add(Segment s) { segments_.push_back(std::move(s)); }
   size_t size() const { return segments_.size(); }
+  // Segment i, to rebuild what configure derived from the seed (PRBS bits).
+  Segment& segment(size_t i) { return segments_.at(i); }
 
   Vec6 Evaluate(double t) const {
     Vec6 out{};

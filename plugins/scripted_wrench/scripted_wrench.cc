@@ -62,6 +62,19 @@ class ScriptedWrench {
       for (const Params& g : params.Groups(kind)) Add(kind, g);
   }
 
+  // The output is a function of t alone: no running state.
+  template <class S>
+  void State(S&) {}
+
+  // A PRBS segment without a seed= of its own starts its LFSR from the host
+  // seed: rebuild those bit sequences from the new seed, as Configure would.
+  void Reset(uint64_t seed) {
+    if (seed == host_seed_) return;  // the sequences already belong to this seed
+    host_seed_ = seed;
+    for (const SeededPrbs& p : seeded_prbs_)
+      schedule_.segment(p.segment).bits = fathom::scripted::PrbsSequence(p.order, PrbsStart(p.count));
+  }
+
   void Step(const fathom::StepInfo& info) {
     const Vec6 w = schedule_.Evaluate(info.t);
     for (int i = 0; i < 6; ++i) info.wrench_out[i] = w[i];
@@ -128,7 +141,11 @@ class ScriptedWrench {
       const int seed = g.Int("seed", 0);
       Check(seed >= 0, g, kind, "seed", "an integer >= 0");
       // Each PRBS segment gets its own start state from the world seed.
-      const uint64_t state = seed > 0 ? static_cast<uint64_t>(seed) : (host_seed_ >> 7) + 977 * (++prbs_count_);
+      uint64_t state = static_cast<uint64_t>(seed);
+      if (seed == 0) {
+        seeded_prbs_.push_back({schedule_.size(), order, ++prbs_count_});
+        state = PrbsStart(prbs_count_);
+      }
       s.bits = fathom::scripted::PrbsSequence(order, state);
     } else if (kind == "multisine") {
       s.kind = Segment::Kind::kMultisine;
@@ -149,6 +166,9 @@ class ScriptedWrench {
     }
     schedule_.Add(std::move(s));
   }
+
+  // LFSR start state of the count-th (1-based) PRBS segment seeded from the host.
+  uint64_t PrbsStart(int count) const { return (host_seed_ >> 7) + 977 * count; }
 
   void LoadTable(const Params& g, Segment* s) const {
     std::filesystem::path p = g.String("file");
@@ -185,7 +205,7 @@ class ScriptedWrench {
       if (cells.size() != 7) fail(n, "expected 7 values, got " + std::to_string(cells.size()));
       double v[7];
       for (int i = 0; i < 7; ++i)
-        if (!fathom::detail::ParseDouble(cells[i], &v[i])) fail(n, "'" + cells[i] + "' is not a number");
+        if (!fathom::ParseNumber(cells[i], &v[i])) fail(n, "'" + cells[i] + "' is not a number");
       if (!s->times.empty() && v[0] <= s->times.back()) fail(n, "times must increase");
       s->times.push_back(v[0]);
       s->rows.push_back({v[1], v[2], v[3], v[4], v[5], v[6]});
@@ -193,9 +213,17 @@ class ScriptedWrench {
     if (s->times.empty()) fail(0, "the wrench file has no data rows");
   }
 
+  // A PRBS segment whose start state comes from the host seed.
+  struct SeededPrbs {
+    size_t segment;  // index in schedule_
+    int order;
+    int count;       // 1-based among such segments
+  };
+
   fathom::scripted::Schedule schedule_;
   uint64_t host_seed_ = 0;
   int prbs_count_ = 0;
+  std::vector<SeededPrbs> seeded_prbs_;
   std::string world_dir_;
 };
 

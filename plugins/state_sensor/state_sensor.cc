@@ -96,11 +96,15 @@ class StateSensor {
         sigma_[i] = sigma_all;
       }
     }
-    config.sigma = sigma_;
+    // Powers become sigmas at the sample time (default: the update period).
+    const double ts = sample_time_ > 0 ? sample_time_ : host.period();
+    for (int i = 0; i < kNumChannels; ++i)
+      config.sigma[i] = power_[i] >= 0 ? fathom::sensor::SigmaFromPower(power_[i], ts) : sigma_[i];
 
     const int seed = params.Int("seed", 0);
     params.Check(seed >= 0, "seed", "an integer >= 0");
-    model_ = fathom::sensor::StateSensorModel(config, seed > 0 ? static_cast<uint64_t>(seed) : host.seed());
+    own_seed_ = seed > 0;
+    model_ = fathom::sensor::StateSensorModel(config, own_seed_ ? static_cast<uint64_t>(seed) : host.seed());
     state_ = host.Signal(FATHOM_SIG_STATE, FATHOM_STATE_SIZE);
     meas_ = host.Signal(FATHOM_SIG_STATE_MEAS, FATHOM_STATE_SIZE);
     if (params.Bool("log", true)) {
@@ -114,26 +118,21 @@ class StateSensor {
         }
       }
     }
-    sigma_ready_ = false;
   }
 
-  void Reset() {
-    model_.Reset();
-    sigma_ready_ = false;
+  // The noise stream and the dead-reckoning fix (the measured state itself is
+  // on the bus).
+  template <class S>
+  void State(S& s) {
+    s(model_);
   }
 
-  void Step(const fathom::StepInfo& info) {
-    if (!sigma_ready_) {
-      // Powers become sigmas once the update period is known.
-      const double ts = sample_time_ > 0 ? sample_time_ : info.dt;
-      std::array<double, kNumChannels> s = sigma_;
-      for (int i = 0; i < kNumChannels; ++i)
-        if (power_[i] >= 0) s[i] = fathom::sensor::SigmaFromPower(power_[i], ts);
-      model_.set_sigma(s);
-      sigma_ready_ = true;
-    }
-    model_.Measure(state_, info.dt, meas_);
+  // seed="0" draws from the host's per-instance seed: the new one from now on.
+  void Reset(uint64_t seed) {
+    if (!own_seed_) model_.Reseed(seed);
   }
+
+  void Step(const fathom::StepInfo& info) { model_.Measure(state_, info.dt, meas_); }
 
   void Finish(fathom::Host& host) {
     if (model_.config().mode != SensorConfig::Mode::kDeadReckoning) return;
@@ -156,7 +155,7 @@ class StateSensor {
   std::array<double, kNumChannels> sigma_{};
   std::array<double, kNumChannels> power_{};
   double sample_time_ = 0.0;
-  bool sigma_ready_ = false;
+  bool own_seed_ = false;  // seed= given: the host seed is not used
   const double* state_ = nullptr;
   double* meas_ = nullptr;
 };

@@ -122,6 +122,16 @@ class StateSensorModel {
     have_fix_ = false;
     p_hat_.setZero();
   }
+  // Another seed for the noise from now on (Reset replays it).
+  void Reseed(uint64_t seed) {
+    seed_ = seed;
+    gauss_.Seed(seed_);
+  }
+  // Running state: the random stream and the dead-reckoning fix.
+  template <class S>
+  void State(S& s) {
+    s(gauss_, have_fix_, p_hat_);
+  }
 
   // One update. `dt` is the time since the previous update (ignored on the first).
   void Measure(const double truth[kNumChannels], double dt, double out[kNumChannels]) {

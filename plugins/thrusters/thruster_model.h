@@ -280,6 +280,11 @@ class TransportDelay {
   TransportDelay(double delay, int size) : delay_(delay), size_(size) {}
 
   void Reset() { samples_.clear(); }
+  // Running state: the command samples still waiting out the delay.
+  template <class S>
+  void State(S& s) {
+    s(samples_);
+  }
   // `tol` absorbs rounding of the sample times (a small fraction of a step).
   std::vector<double> Apply(double t, const double* value, double tol) {
     std::vector<double> v(value, value + size_);
@@ -378,6 +383,12 @@ class ThrusterBank {
     rpm_.assign(n, 0.0);
     thrust_ = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(n));
     delay_.Reset();
+  }
+  // Running state: the rotor speeds n(t + dt) and the delayed commands. rpm()
+  // and thrust() are rewritten by every Step before they are read.
+  template <class S>
+  void State(S& s) {
+    s(state_, delay_);
   }
 
   // One step at time t of length dt with commands cmd[0..n-1]; returns the body

@@ -152,10 +152,11 @@ class Thrusters {
     for (int i = 0; i < n; ++i) host.LogColumn("thrust_" + std::to_string(i + 1), thrust_ + i);
   }
 
-  void Reset() {
-    bank_.Reset();
-    if (!rpm_ || !thrust_) return;
-    for (int i = 0; i < bank_.size(); ++i) rpm_[i] = thrust_[i] = 0.0;
+  // Rotor speeds and the command delay line (thruster_rpm / thruster_thrust,
+  // which the log reads, are on the bus).
+  template <class S>
+  void State(S& s) {
+    s(bank_);
   }
 
   void Step(const fathom::StepInfo& info) {
@@ -239,7 +240,7 @@ class Thrusters {
                        urdf_path_ + ": gz-sim Thruster block of joint '" + joint + "': missing <" + key + ">");
     }
     double v;
-    if (!fathom::detail::ParseDouble(ElementText(e), &v))
+    if (!fathom::ParseNumber(ElementText(e), &v))
       throw ParamError("", 0,
                        urdf_path_ + ": gz-sim Thruster block of joint '" + joint + "', <" + key +
                            ">: expected a number, got '" + ElementText(e) + "'");
@@ -280,7 +281,7 @@ class Thrusters {
     auto it = block_.values.find(key);
     if (it == block_.values.end()) return std::nullopt;
     double v;
-    if (!fathom::detail::ParseDouble(it->second.text, &v))
+    if (!fathom::ParseNumber(it->second.text, &v))
       throw ParamError("", 0, BlockWhere(key) + ": expected a number, got '" + it->second.text + "'");
     return v;
   }
