@@ -63,16 +63,15 @@ class Aguiar {
     host.LogColumn("g_ref_yaw", &yaw_);
   }
 
-  void Reset() {
-    io_.Reset();
-    switcher_.Reset();
-    target_.Reset();
-    started_ = false;
-    u_ = r_ = yaw_ = log_gamma_dot_ = log_ref_section_ = 0.0;
+  // The tracker and metrics, the reference-section switcher, the virtual
+  // target, the integrated yaw reference and the logged values.
+  template <class S>
+  void State(S& s) {
+    s(io_, switcher_, target_, started_, u_, r_, yaw_, log_gamma_dot_, log_ref_section_);
   }
 
   void Step(const fathom::StepInfo& info) {
-    const path::Projection& proj = io_.Track();
+    io_.Track();
     const path::Path& P = io_.path();
     if (!started_) {
       yaw_ = io_.yaw();

@@ -154,6 +154,11 @@ class AllocationRecord {
     max_err_.assign(err_.size(), 0.0);
     sat_any_ = 0.0;
   }
+  // Running state: the logged values (held between updates) and the metric sums.
+  template <class S>
+  void State(S& s) {
+    s(f_, sat_, err_, sat_time_, max_err_, sat_any_);
+  }
   void Record(const Eigen::VectorXd& f, const Eigen::VectorXi& flag, const Eigen::VectorXd& err, double dt) {
     bool any = false;
     for (size_t i = 0; i < f_.size(); ++i) {
@@ -199,6 +204,11 @@ class TauReader {
     warned_ = false;
   }
   void Reset() { warned_ = false; }
+  // Running state: whether the warning was given (tau_s_ is rewritten by every Read).
+  template <class S>
+  void State(S& s) {
+    s(warned_);
+  }
   const Eigen::VectorXd& Read() {
     for (int k = 0; k < 6; ++k)
       if (!std::isfinite(tau_[k]))

@@ -123,6 +123,12 @@ class QpAllocator {
     x_.setZero();
     t_prev_ = -1.0;
   }
+  // Running state: the warm start (working set, last solution, last peak
+  // bound). Everything else is configuration or rewritten by every Solve.
+  template <class S>
+  void State(S& s) {
+    s(status_, x_, t_prev_);
+  }
 
   // Solves for tau_S (m); warm-started from the previous call.
   const QpSolution& Solve(const Eigen::VectorXd& tau) {

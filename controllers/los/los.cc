@@ -31,10 +31,11 @@ class Los {
     host.LogColumn("g_ref_r", &r_);
   }
 
-  void Reset() {
-    io_.Reset();
-    done_ = false;
-    u_ = yaw_ = r_ = 0.0;
+  // The tracker and metrics, the end flag and the references (the yaw one is
+  // held after the end; all are logged, held between updates).
+  template <class S>
+  void State(S& s) {
+    s(io_, done_, u_, yaw_, r_);
   }
 
   void Step(const fathom::StepInfo& info) {

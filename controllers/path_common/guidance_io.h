@@ -74,6 +74,12 @@ class GuidanceIo {
     metrics_.Reset();
     log_cte_ = log_gamma_ = log_along_ = log_section_ = 0.0;
   }
+  // Running state: the section tracker, the metric sums and the logged values
+  // (held between updates). projection_ is rewritten by every Track.
+  template <class S>
+  void State(S& s) {
+    s(tracker_, metrics_, log_cte_, log_gamma_, log_along_, log_section_);
+  }
 
   const Mission& mission() const { return mission_; }
   const Path& path() const { return mission_.path; }

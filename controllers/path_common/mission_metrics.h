@@ -39,6 +39,12 @@ class MissionMetrics {
   explicit MissionMetrics(double approach_tolerance = kDefaultApproachTolerance, double path_length = 1.0)
       : tol_(approach_tolerance), length_(path_length) {}
   void Reset() { *this = MissionMetrics(tol_, length_); }
+  // Running state: all but the tolerance and the path length.
+  template <class S>
+  void State(S& s) {
+    s(n_, n_after_, first_sign_, approached_, finished_, sum_abs_, sum_sq_after_, max_after_, approach_time_,
+      completion_time_, progress_);
+  }
 
   void Add(double t, double cte, double along, bool done) {
     progress_ = std::max(progress_, along);

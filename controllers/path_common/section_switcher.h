@@ -66,6 +66,11 @@ class GammaSwitcher {
     index_ = index;
     switches_ = 0;
   }
+  // Running state: the section and the switch count (h_ is configuration).
+  template <class S>
+  void State(S& s) {
+    s(index_, switches_);
+  }
   int index() const { return index_; }
   int switches() const { return switches_; }
   double hysteresis() const { return h_; }
@@ -112,6 +117,11 @@ class PointTracker {
     index_ = index;
     hint_ = 0.0;
     switches_ = 0;
+  }
+  // Running state: the section, the tracked parameter and the switch count.
+  template <class S>
+  void State(S& s) {
+    s(index_, hint_, switches_);
   }
   int index() const { return index_; }
   int switches() const { return switches_; }

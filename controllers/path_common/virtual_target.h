@@ -27,6 +27,10 @@ namespace fathom::path {
 class VirtualTarget {
  public:
   void Reset() { gamma_ = gamma_dot_ = 0.0; done_ = false; }
+  template <class S>
+  void State(S& s) {
+    s(gamma_, gamma_dot_, done_);
+  }
   double gamma() const { return gamma_; }
   double gamma_dot() const { return gamma_dot_; }
   bool done() const { return done_; }

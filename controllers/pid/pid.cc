@@ -118,13 +118,10 @@ class Pid {
     }
   }
 
-  void Reset() {
-    for (Loop& l : loops_) {
-      l.law.Reset();
-      l.ref_log = l.err_log = 0.0;
-      l.sum_sq = l.max_abs = l.sat_time = 0.0;
-      l.updates = 0;
-    }
+  // Each loop's own State (listing the std::array whole would copy the gains too).
+  template <class S>
+  void State(S& s) {
+    for (Loop& l : loops_) s(l);
   }
 
   void Step(const fathom::StepInfo& info) {
@@ -163,6 +160,12 @@ class Pid {
     double ref_log = 0.0, err_log = 0.0;
     double sum_sq = 0.0, max_abs = 0.0, sat_time = 0.0;
     long updates = 0;
+    // The law's memory, the logged values (held between updates) and the
+    // metric sums; `active` and the gains are configuration.
+    template <class S>
+    void State(S& s) {
+      s(law, ref_log, err_log, sum_sq, max_abs, sat_time, updates);
+    }
   };
 
   // "<loop>.<key>" for error messages.

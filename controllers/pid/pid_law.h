@@ -175,6 +175,11 @@ class Law {
     prev_ = 0.0;
     has_prev_ = false;
   }
+  // Running state: the integral, the filtered derivative and its last input.
+  template <class S>
+  void State(S& s) {
+    s(integral_, d_, prev_, has_prev_);
+  }
 
   // One update: reference, its derivative, the measurement, dt > 0 (s).
   Terms Update(double ref, double ref_dot, double x, double dt) {

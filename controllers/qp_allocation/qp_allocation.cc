@@ -94,18 +94,14 @@ class QpAllocation {
     tau_.Configure(host, setup.tau, rows_, "qp_allocation");
     record_.Configure(host, n_, rows_);
     host.LogColumn("qp_iters", &iters_);
-    Reset();
+    for (int i = 0; i < n_; ++i) cmd_[i] = 0.0;
   }
 
-  void Reset() {
-    allocator_.Reset();
-    record_.Reset();
-    tau_.Reset();
-    iters_ = 0.0;
-    max_iters_ = 0;
-    failures_ = 0;
-    if (cmd_)
-      for (int i = 0; i < n_; ++i) cmd_[i] = 0.0;
+  // The QP's warm start, the logged values and the metric sums (thruster_cmd
+  // is on the bus).
+  template <class S>
+  void State(S& s) {
+    s(allocator_, tau_, record_, iters_, max_iters_, failures_);
   }
 
   void Step(const fathom::StepInfo& info) {

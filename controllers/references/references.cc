@@ -86,6 +86,10 @@ class References {
     ref_dot_ = host.Signal(FATHOM_SIG_REF_DOT, FATHOM_STATE_SIZE);
   }
 
+  // The references are a function of t (and the bus) alone: no running state.
+  template <class S>
+  void State(S&) {}
+
   void Step(const fathom::StepInfo& info) {
     double r[12], rd[12];
     double yaw = 0.0, yaw_rate = 0.0;

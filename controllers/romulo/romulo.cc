@@ -80,12 +80,11 @@ class Romulo {
     }
   }
 
-  void Reset() {
-    io_.Reset();
-    switcher_.Reset();
-    target_.Reset();
-    started_ = false;
-    u_ = v_ = yaw_ = r_ = log_gamma_dot_ = log_ref_section_ = 0.0;
+  // The tracker and metrics, the reference-section switcher, the virtual
+  // target, the references (yaw is held in some modes) and the logged values.
+  template <class S>
+  void State(S& s) {
+    s(io_, switcher_, target_, started_, u_, v_, yaw_, r_, log_gamma_dot_, log_ref_section_);
   }
 
   void Step(const fathom::StepInfo& info) {

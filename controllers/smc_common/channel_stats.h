@@ -37,6 +37,11 @@ class ChannelStats {
   double max_s() const { return max_s_; }
   double chatter() const { return t_last_ > t_first_ ? variation_ / (t_last_ - t_first_) : 0.0; }
   void Reset() { *this = ChannelStats(); }
+  // Running state: all of it (accumulated over the run).
+  template <class S>
+  void State(S& s) {
+    s(n_, t_first_, t_last_, last_tau_, sum_sq_, max_err_, max_s_, variation_);
+  }
 
  private:
   long n_ = 0;

@@ -58,6 +58,11 @@ class LowPassFilter {
   }
   double output() const { return y_; }
   void Reset() { y_ = 0.0; }
+  // Running state: the output (the cut-off is configuration).
+  template <class S>
+  void State(S& s) {
+    s(y_);
+  }
 
  private:
   double omega_c_;

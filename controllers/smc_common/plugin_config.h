@@ -121,7 +121,7 @@ inline SnameModel ModelFromVehicle(const Host& host, int line) {
     std::string text;
     if (!ElementText(block, f.gz, &text)) continue;
     double x;
-    if (!fathom::detail::ParseDouble(text, &x))
+    if (!fathom::ParseNumber(text, &x))
       throw ParamError("vehicle", line,
                        std::string(v->model_path) + ": Hydrodynamics <" + f.gz + ">: expected a number, got '" + text +
                            "'");

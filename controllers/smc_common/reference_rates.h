@@ -56,6 +56,11 @@ class ReferenceRateEstimator {
     return out;
   }
   void Reset() { *this = ReferenceRateEstimator(source_); }
+  // Running state: the previous references and differences (source_ is configuration).
+  template <class S>
+  void State(S& s) {
+    s(last_, last_dot_, diff_, updates_);
+  }
   RateSource source() const { return source_; }
 
  private:

@@ -98,11 +98,11 @@ class SmcImproved {
     }
   }
 
-  void Reset() {
-    controller_.Reset();
-    rates_.Reset();
-    log_ = Log{};
-    for (smc::ChannelStats& s : stats_) s.Reset();
+  // The law's filters and integrals, the reference differences, the metric
+  // sums and the logged values (held between updates).
+  template <class S>
+  void State(S& s) {
+    s(controller_, rates_, stats_[0], stats_[1], stats_[2], log_);
   }
 
   void Step(const fathom::StepInfo& info) {

@@ -217,6 +217,12 @@ class ImprovedSmc {
   }
 
   void Reset() { *this = ImprovedSmc(model_, gains_); }
+  // Running state: filters, integrals, the start of the run and the previous
+  // errors (model and gains are configuration).
+  template <class S>
+  void State(S& s) {
+    s(lpf_[0], lpf_[1], lpf_[2], started_, t0_, s0_init_, alpha_err_, beta_err_, last_e_u_, last_e_v_);
+  }
   double alpha_error() const { return alpha_err_; }
   double beta_error() const { return beta_err_; }
   const Model3Dof& model() const { return model_; }

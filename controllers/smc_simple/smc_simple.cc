@@ -72,11 +72,11 @@ class SmcSimple {
     }
   }
 
-  void Reset() {
-    rates_.Reset();
-    out_ = smc::SimpleSmcOutput{};
-    for (double& r : ref_log_) r = 0.0;
-    for (smc::ChannelStats& s : stats_) s.Reset();
+  // The reference differences, the logged values (held between updates) and
+  // the metric sums. The laws themselves are memoryless.
+  template <class S>
+  void State(S& s) {
+    s(rates_, out_, stats_[0], stats_[1], stats_[2], ref_log_);
   }
 
   void Step(const fathom::StepInfo& info) {

@@ -86,16 +86,14 @@ class StaticAllocation {
     tau_.Configure(host, setup.tau, rows_, "static_allocation");
     record_.Configure(host, n_, rows_);
     host.LogColumn("alloc_scale", &scale_);
-    Reset();
+    for (int i = 0; i < n_; ++i) cmd_[i] = 0.0;
   }
 
-  void Reset() {
-    scale_ = 1.0;
-    min_scale_ = 1.0;
-    record_.Reset();
-    tau_.Reset();
-    if (cmd_)
-      for (int i = 0; i < n_; ++i) cmd_[i] = 0.0;
+  // The logged values and metric sums; the pseudo-inverse is memoryless
+  // (err_ is rewritten by every Step; thruster_cmd is on the bus).
+  template <class S>
+  void State(S& s) {
+    s(tau_, record_, scale_, min_scale_);
   }
 
   void Step(const fathom::StepInfo& info) {
