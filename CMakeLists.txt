@@ -44,6 +44,9 @@ target_include_directories(fathom_sdk INTERFACE
 target_link_libraries(fathom_sdk INTERFACE $<BUILD_INTERFACE:Eigen3::Eigen>)
 set_target_properties(fathom_sdk PROPERTIES EXPORT_NAME sdk)
 include(cmake/FathomPlugin.cmake)
+# Include roots per layer (sim, render, sysid, app, plugins, controllers):
+# a target sees only the layers it links, so a reach-in does not compile.
+include(cmake/FathomLayers.cmake)
 
 # --- Engine library.
 add_library(fathom_sim STATIC
@@ -56,7 +59,7 @@ add_library(fathom_sim STATIC
   sim/simulation.cc
   sim/vehicle_model.cc
   sim/world_loader.cc)
-target_include_directories(fathom_sim PUBLIC ${CMAKE_SOURCE_DIR})
+fathom_layer(fathom_sim sim PUBLIC)  # "sim/..." for fathom_sim and what links it
 target_link_libraries(fathom_sim
   PUBLIC fathom_sdk Eigen3::Eigen PkgConfig::BULLET
   PRIVATE PkgConfig::URDFDOM PkgConfig::TINYXML2 assimp::assimp ${CMAKE_DL_LIBS})
@@ -66,22 +69,23 @@ target_compile_definitions(fathom_sim PRIVATE
 target_compile_options(fathom_sim PRIVATE -Wall -Wextra)
 
 # --- Built-in plugins: built and loaded exactly like third-party ones.
-# Each plugins/<name>/<name>.cc is one plugin library.
+# Each plugins/<name>/<name>.cc is one plugin library. Every plugin is listed:
+# a missing source file is a configure error, never a silently absent plugin.
+# A plugin sees the SDK (include/) and its own layer, nothing of sim/ or of
+# the other layers.
 set(FATHOM_PLUGINS "")
 foreach(p IN ITEMS scripted_wrench hydrodynamics restoring current disturbance thrusters state_sensor metrics)
-  if(EXISTS "${CMAKE_SOURCE_DIR}/plugins/${p}/${p}.cc")
-    fathom_add_plugin(${p} plugins/${p}/${p}.cc)
-    # Built-in plugins read the URDF's <gazebo> blocks with tinyxml2.
-    target_link_libraries(${p} PRIVATE PkgConfig::TINYXML2)
-    list(APPEND FATHOM_PLUGINS ${p})
-  endif()
+  fathom_add_plugin(${p} plugins/${p}/${p}.cc)
+  fathom_layer(${p} plugins PRIVATE)
+  # Built-in plugins read the URDF's <gazebo> blocks with tinyxml2 (<fathom/marine/gazebo_block.h>).
+  target_link_libraries(${p} PRIVATE PkgConfig::TINYXML2)
+  list(APPEND FATHOM_PLUGINS ${p})
 endforeach()
 # Control stack: controllers/<name>/<name>.cc (inner loops, guidance, allocation).
 foreach(p IN ITEMS pid smc_simple smc_improved references static_allocation qp_allocation los aguiar romulo)
-  if(EXISTS "${CMAKE_SOURCE_DIR}/controllers/${p}/${p}.cc")
-    fathom_add_plugin(${p} controllers/${p}/${p}.cc)
-    list(APPEND FATHOM_PLUGINS ${p})
-  endif()
+  fathom_add_plugin(${p} controllers/${p}/${p}.cc)
+  fathom_layer(${p} controllers PRIVATE)
+  list(APPEND FATHOM_PLUGINS ${p})
 endforeach()
 
 # --- The CLI.
@@ -94,6 +98,7 @@ add_executable(fathom
   app/run_command.cc
   app/run_common.cc
   app/vehicle_command.cc)
+fathom_layer(fathom app PRIVATE)  # "app/..."; sim, render, sysid come with the libraries it links
 target_link_libraries(fathom PRIVATE fathom_sim nlohmann_json::nlohmann_json)
 target_compile_definitions(fathom PRIVATE FATHOM_VERSION="${PROJECT_VERSION}")
 target_compile_options(fathom PRIVATE -Wall -Wextra)

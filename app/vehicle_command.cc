@@ -1,12 +1,16 @@
 // fathom vehicle MODEL [--rows ROWS] [--thrusters KEY=VALUE ...]
 //
-// The thrusters are read by the thrusters plugin itself, configured in a
-// one-vehicle world exactly as <plugin file="thrusters" command="thrust"/>
-// would be (sysid::ReadThrusterLayout, which `fathom identify` shares), so
-// what is printed is what an allocator receives: positions and
-// force directions (body FRD), thrust limits (the curve at -/+max_rpm), and
-// T = [d_i ; r_i x d_i] from controllers/allocation_common.
+// The thrusters are read by the marine layer's thruster reader, the one the
+// thrusters plugin uses, as <plugin file="thrusters" command="thrust"/> reads
+// them (sysid::ReadThrusters, which `fathom identify` shares), so what is
+// printed is what an allocator receives: positions and force directions (body
+// FRD), thrust limits (the curve at -/+max_rpm), and T = [d_i ; r_i x d_i]
+// (<fathom/marine/configuration_matrix.h>).
 #include "app/vehicle_command.h"
+
+#include <fathom/marine/configuration_matrix.h>
+#include <fathom/marine/pseudo_inverse.h>
+#include <fathom/marine/thruster_model.h>
 
 #include <algorithm>
 #include <cmath>
@@ -21,10 +25,7 @@
 
 #include "app/args.h"
 #include "app/exit_codes.h"
-#include "controllers/allocation_common/configuration_matrix.h"
-#include "controllers/allocation_common/pseudo_inverse.h"
 #include "sim/error.h"
-#include "sim/frames.h"
 #include "sim/vehicle_model.h"
 #include "sysid/thruster_wrench.h"
 
@@ -43,17 +44,6 @@ std::string Format(const char* fmt, double v) {
 std::string Pad(std::string s, size_t width) {
   if (s.size() < width) s.append(width - s.size(), ' ');
   return s;
-}
-
-// The URDF joint whose child link has this FRD position and axis, or "?".
-std::string JointAt(const VehicleModel& model, const Eigen::Vector3d& p, const Eigen::Vector3d& d) {
-  for (const auto& [name, link] : model.links) {
-    if (link.parent_joint.empty() || !(link.axis.norm() > 0.5)) continue;
-    const Eigen::Vector3d lp = frames::FluToFrd(link.pose.translation());
-    const Eigen::Vector3d la = frames::FluToFrd(link.axis).normalized();
-    if ((lp - p).norm() < 1e-9 && (la - d).norm() < 1e-9) return link.parent_joint;
-  }
-  return "?";
 }
 
 const char* kUsage =
@@ -97,16 +87,18 @@ int VehicleCommand(const std::vector<std::string>& argv) {
   std::vector<int> rows;
   if (a.Has("rows")) {
     try {
-      rows = allocation::ParseRows(a.Get("rows"));
+      rows = marine::ParseRows(a.Get("rows"));
     } catch (const std::invalid_argument& e) {
       throw InputError(std::string("--rows: ") + e.what());
     }
   }
 
   const VehicleModel model = LoadVehicleModel(model_path);
-  const sysid::ThrusterLayout th = sysid::ReadThrusterLayout(model_path, params);
-  const int n = th.count;
-  const allocation::Matrix6Xd T = allocation::ConfigurationFromGeometry(th.geometry.data(), n);
+  const marine::ThrusterConfig th = sysid::ReadThrusters(model, params);
+  const int n = static_cast<int>(th.thrusters.size());
+  const marine::Matrix6Xd T = marine::MakeConfigurationMatrix(th.thrusters);
+  const auto lo = [&](int i) { return th.thrusters[static_cast<size_t>(i)].min_thrust(); };
+  const auto hi = [&](int i) { return th.thrusters[static_cast<size_t>(i)].max_thrust(); };
 
   std::ostringstream out;
   out << "vehicle " << model.name << "  (" << model_path << ")\n";
@@ -115,13 +107,11 @@ int VehicleCommand(const std::vector<std::string>& argv) {
   out << "   #  " << Pad("joint", 18) << "     x [m]     y [m]     z [m]       d_x       d_y       d_z"
       << "    min [N]    max [N]\n";
   for (int i = 0; i < n; ++i) {
-    const double* g = &th.geometry[static_cast<size_t>(6 * i)];
-    const Eigen::Vector3d p(g[0], g[1], g[2]), d = Eigen::Vector3d(g[3], g[4], g[5]).normalized();
-    out << Format("%4.0f", i + 1.0) << "  " << Pad(JointAt(model, p, d), 18);
-    for (int k = 0; k < 3; ++k) out << Format("%10.4f", p[k]);
-    for (int k = 0; k < 3; ++k) out << Format("%10.4f", d[k]);
-    out << Format("%11.3f", th.limits[static_cast<size_t>(2 * i)])
-        << Format("%11.3f", th.limits[static_cast<size_t>(2 * i + 1)]) << "\n";
+    const marine::Thruster& t = th.thrusters[static_cast<size_t>(i)];
+    out << Format("%4.0f", i + 1.0) << "  " << Pad(th.joints[static_cast<size_t>(i)], 18);
+    for (int k = 0; k < 3; ++k) out << Format("%10.4f", t.position[k]);
+    for (int k = 0; k < 3; ++k) out << Format("%10.4f", t.direction[k]);
+    out << Format("%11.3f", lo(i)) << Format("%11.3f", hi(i)) << "\n";
   }
 
   const auto print_matrix = [&](const Eigen::MatrixXd& M, const std::vector<int>& row_ids) {
@@ -129,7 +119,7 @@ int VehicleCommand(const std::vector<std::string>& argv) {
     for (int i = 0; i < n; ++i) head += Pad("", i + 1 >= 10 ? 7 : 8) + "T" + std::to_string(i + 1);
     out << head << "\n";
     for (Eigen::Index r = 0; r < M.rows(); ++r) {
-      out << "   " << allocation::RowNames()[static_cast<size_t>(row_ids[static_cast<size_t>(r)])] << "  ";
+      out << "   " << marine::RowNames()[static_cast<size_t>(row_ids[static_cast<size_t>(r)])] << "  ";
       for (int i = 0; i < n; ++i) out << Format("%10.4f", M(r, i));
       out << "\n";
     }
@@ -138,38 +128,37 @@ int VehicleCommand(const std::vector<std::string>& argv) {
   out << "\nconfiguration matrix T (tau = T f; rows X Y Z in N, K M N in N m, per N of thrust):\n";
   print_matrix(T, all);
   const auto rank_line = [&](const std::vector<int>& r) {
-    const Eigen::MatrixXd Ts = allocation::SelectRows(T, r);
-    const int rank = allocation::Rank(Ts);
+    const Eigen::MatrixXd Ts = marine::SelectRows(T, r);
+    const int rank = marine::Rank(Ts);
     out << "  rank " << rank;
     if (rank == static_cast<int>(r.size())) {
-      out << ": " << allocation::RowsText(r) << " can be set independently\n";
+      out << ": " << marine::RowsText(r) << " can be set independently\n";
     } else {
-      out << " < " << r.size() << ": " << allocation::RowsText(r)
+      out << " < " << r.size() << ": " << marine::RowsText(r)
           << " cannot be set independently (static_allocation refuses these rows; use rows=\""
-          << allocation::RowsText(allocation::IndependentRows(T, r)) << "\")\n";
+          << marine::RowsText(marine::IndependentRows(T, r)) << "\")\n";
       return;
     }
     // How far the pseudo-inverse (W = I) with the scale policy reaches along each row alone.
-    const Eigen::MatrixXd P = allocation::WeightedPseudoInverse(Ts, Eigen::VectorXd::Ones(n));
+    const Eigen::MatrixXd P = marine::WeightedPseudoInverse(Ts, Eigen::VectorXd::Ones(n));
     out << "  largest wrench along one row alone, static allocation (W = I, saturation=\"scale\"):\n   ";
     for (size_t k = 0; k < r.size(); ++k) {
       const Eigen::VectorXd f = P.col(static_cast<Eigen::Index>(k));
       double reach_pos = INFINITY, reach_neg = INFINITY;
       for (int i = 0; i < n; ++i) {
-        const double lo = th.limits[static_cast<size_t>(2 * i)], hi = th.limits[static_cast<size_t>(2 * i + 1)];
-        if (f[i] > 0) reach_pos = std::min(reach_pos, hi / f[i]), reach_neg = std::min(reach_neg, lo / -f[i]);
-        if (f[i] < 0) reach_pos = std::min(reach_pos, lo / f[i]), reach_neg = std::min(reach_neg, hi / -f[i]);
+        if (f[i] > 0) reach_pos = std::min(reach_pos, hi(i) / f[i]), reach_neg = std::min(reach_neg, lo(i) / -f[i]);
+        if (f[i] < 0) reach_pos = std::min(reach_pos, lo(i) / f[i]), reach_neg = std::min(reach_neg, hi(i) / -f[i]);
       }
       const std::string unit = r[k] < 3 ? " N" : " N m";
-      out << " " << allocation::RowNames()[static_cast<size_t>(r[k])] << " +" << Format("%.4g", reach_pos) << "/-"
+      out << " " << marine::RowNames()[static_cast<size_t>(r[k])] << " +" << Format("%.4g", reach_pos) << "/-"
           << Format("%.4g", reach_neg) << unit << (k + 1 < r.size() ? "," : "\n");
     }
   };
   rank_line(all);
   if (!rows.empty() && rows != all) {
-    out << "\nrows " << allocation::RowsText(rows) << " (--rows), the block an allocator with rows=\""
-        << allocation::RowsText(rows) << "\" uses:\n";
-    print_matrix(allocation::SelectRows(T, rows), rows);
+    out << "\nrows " << marine::RowsText(rows) << " (--rows), the block an allocator with rows=\""
+        << marine::RowsText(rows) << "\" uses:\n";
+    print_matrix(marine::SelectRows(T, rows), rows);
     rank_line(rows);
   }
   std::cout << out.str();

@@ -1,6 +1,6 @@
 // Thrust allocation timing on the BlueROV2 Heavy 6-DOF problem (8 thrusters,
-// 6 rows): the QP of thesis eq. 2.45 (controllers/allocation_common/
-// qp_allocator.h) against the static pseudo-inverse baseline.
+// 6 rows): the QP of thesis eq. 2.45 (<fathom/marine/qp_allocator.h>) against
+// the static pseudo-inverse baseline.
 //
 // T and the thrust limits come from models/bluerov2_heavy through the
 // thrusters plugin, exactly as an allocator receives them in a run. The
@@ -23,6 +23,9 @@
 // the same wrenches in the same run. The max includes whatever the OS does to
 // the thread; p99.9 is the robust worst case.
 #include <benchmark/benchmark.h>
+#include <fathom/marine/configuration_matrix.h>
+#include <fathom/marine/pseudo_inverse.h>
+#include <fathom/marine/qp_allocator.h>
 
 #include <algorithm>
 #include <chrono>
@@ -31,16 +34,13 @@
 #include <string>
 #include <vector>
 
-#include "controllers/allocation_common/configuration_matrix.h"
-#include "controllers/allocation_common/pseudo_inverse.h"
-#include "controllers/allocation_common/qp_allocator.h"
 #include "sim/plugin_loader.h"
 #include "sim/simulation.h"
 #include "sim/world_loader.h"
 
 namespace {
 
-namespace alloc = fathom::allocation;
+namespace alloc = fathom::marine;
 using Eigen::MatrixXd;
 using Eigen::VectorXd;
 

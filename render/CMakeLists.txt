@@ -17,7 +17,7 @@ add_library(fathom_render STATIC
   scene.cc
   text_overlay.cc
   vehicle_mesh.cc)
-target_include_directories(fathom_render PUBLIC ${CMAKE_SOURCE_DIR})
+fathom_layer(fathom_render render PUBLIC)  # "render/..."; "sim/..." comes with fathom_sim
 target_include_directories(fathom_render PRIVATE ${STB_INCLUDE_DIR} ${GLCOREARB_INCLUDE_DIR})
 target_link_libraries(fathom_render
   PUBLIC fathom_sim Eigen3::Eigen
@@ -32,16 +32,11 @@ if(FATHOM_BUILD_TESTS)
   find_package(GTest REQUIRED)
   include(GoogleTest)
   foreach(t camera render_scene render_world render_cli plot)
-    if(EXISTS "${CMAKE_SOURCE_DIR}/tests/render/test_${t}.cc")
-      fathom_test(test_${t} ${CMAKE_SOURCE_DIR}/tests/render/test_${t}.cc)
-      target_link_libraries(test_${t} PRIVATE fathom_render)
-    endif()
+    fathom_test(test_${t} ${CMAKE_SOURCE_DIR}/tests/render/test_${t}.cc)
+    target_link_libraries(test_${t} PRIVATE fathom_render)
   endforeach()
-  if(TARGET test_render_cli)  # runs the fathom binary
-    add_dependencies(test_render_cli fathom)
-    target_compile_definitions(test_render_cli PRIVATE FATHOM_EXE="$<TARGET_FILE:fathom>")
-  endif()
-  if(TARGET test_render_scene)
-    target_link_libraries(test_render_scene PRIVATE assimp::assimp)  # writes meshes in each format
-  endif()
+  # test_render_cli runs the fathom binary.
+  add_dependencies(test_render_cli fathom)
+  target_compile_definitions(test_render_cli PRIVATE FATHOM_EXE="$<TARGET_FILE:fathom>")
+  target_link_libraries(test_render_scene PRIVATE assimp::assimp)  # writes meshes in each format
 endif()

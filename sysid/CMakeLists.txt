@@ -2,14 +2,16 @@
 # damping from logs. Added by the top-level CMakeLists.txt after render/.
 find_package(Ceres REQUIRED)
 
-set(FATHOM_SYSID_SOURCES "")
-foreach(s IN ITEMS log_data structure equation_error output_error identify report urdf_writeback thruster_wrench)
-  if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${s}.cc")
-    list(APPEND FATHOM_SYSID_SOURCES ${s}.cc)
-  endif()
-endforeach()
-add_library(fathom_sysid STATIC ${FATHOM_SYSID_SOURCES})
-target_include_directories(fathom_sysid PUBLIC ${CMAKE_SOURCE_DIR})
+add_library(fathom_sysid STATIC
+  equation_error.cc
+  identify.cc
+  log_data.cc
+  output_error.cc
+  report.cc
+  structure.cc
+  thruster_wrench.cc
+  urdf_writeback.cc)
+fathom_layer(fathom_sysid sysid PUBLIC)  # "sysid/..."; "sim/..." comes with fathom_sim
 target_link_libraries(fathom_sysid
   PUBLIC fathom_sim Eigen3::Eigen Ceres::ceres
   PRIVATE PkgConfig::TINYXML2 nlohmann_json::nlohmann_json)
@@ -21,13 +23,11 @@ target_link_libraries(fathom PRIVATE fathom_sysid)
 if(FATHOM_BUILD_TESTS)
   find_package(GTest REQUIRED)
   include(GoogleTest)
-  foreach(t savitzky_golay log_data structure urdf_writeback thruster_wrench identify identify_validation)
-    if(EXISTS "${CMAKE_SOURCE_DIR}/tests/sysid/test_${t}.cc")
-      fathom_test(test_sysid_${t} ${CMAKE_SOURCE_DIR}/tests/sysid/test_${t}.cc)
-      target_link_libraries(test_sysid_${t} PRIVATE fathom_sysid)
-      # Tests that make their logs by running worlds/sysid/ with the CLI.
-      add_dependencies(test_sysid_${t} fathom)
-      target_compile_definitions(test_sysid_${t} PRIVATE FATHOM_EXE="$<TARGET_FILE:fathom>")
-    endif()
+  foreach(t savitzky_golay log_data structure urdf_writeback thruster_wrench identify_validation)
+    fathom_test(test_sysid_${t} ${CMAKE_SOURCE_DIR}/tests/sysid/test_${t}.cc)
+    target_link_libraries(test_sysid_${t} PRIVATE fathom_sysid)
+    # Tests that make their logs by running worlds/sysid/ with the CLI.
+    add_dependencies(test_sysid_${t} fathom)
+    target_compile_definitions(test_sysid_${t} PRIVATE FATHOM_EXE="$<TARGET_FILE:fathom>")
   endforeach()
 endif()

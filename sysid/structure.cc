@@ -4,14 +4,19 @@
 #include <sstream>
 #include <stdexcept>
 
+#include <fathom/marine/gazebo_block.h>
+#include <fathom/marine/names.h>
 
-#include "plugins/common/gazebo_block.h"
 #include "sim/error.h"
 #include "sim/vehicle_model.h"
 
 namespace fathom::sysid {
 
-const char* const kStateNames[8] = {"u", "v", "w", "p", "q", "r", "roll", "pitch"};
+// State-layout entries u v w p q r roll pitch, named by <fathom/marine/names.h>.
+const char* const kStateNames[8] = {marine::kStateNames[FATHOM_U],    marine::kStateNames[FATHOM_V],
+                                    marine::kStateNames[FATHOM_W],    marine::kStateNames[FATHOM_P],
+                                    marine::kStateNames[FATHOM_Q],    marine::kStateNames[FATHOM_R],
+                                    marine::kStateNames[FATHOM_ROLL], marine::kStateNames[FATHOM_PITCH]};
 const char* const kStateUnits[8] = {"m/s", "m/s", "m/s", "rad/s", "rad/s", "rad/s", "rad", "rad"};
 
 const std::array<ParamInfo, kNumTheta>& Parameters() {
@@ -78,7 +83,7 @@ ModelPrior LoadModelPrior(const std::string& urdf, double gravity, double water_
 
   // The same blocks the hydrodynamics and restoring plugins read, through
   // their parser; only the values identify needs (the plugins validate the rest).
-  namespace gzb = fathom::plugins;
+  namespace gzb = fathom::marine;
   const std::vector<gzb::GazeboPlugin> blocks = gzb::ParseGazeboPlugins(vm.gazebo_blocks);
   auto number = [&](const gzb::BlockElement& e, const std::string& block) {
     double v = 0.0;

@@ -2,16 +2,15 @@
 // so `fathom identify` can read logs whose input is per-thruster commands
 // (thrust in N or propeller RPM) instead of the body wrench tau.
 //
-// How: the thrusters plugin itself (plugins/thrusters/) is configured on the
-// URDF in a private one-vehicle world, exactly as <plugin file="thrusters"/>
-// in a user's world would be: it reads the URDF's fathom::Thrusters block (or
-// its gz-sim Thruster blocks), the joint poses and axes, the thrust curve
-// (forward/reverse coefficients or a table), max_rpm and dead_zone. The
-// conversion then feeds the commands to that plugin instance and reads back
-// what it applies, so the numbers are the plugin's by construction (no second
-// reading of the URDF that could drift from it). The private world steps
-// 1e-9 s at a time: the vehicle in it does not move measurably, and nothing in
-// the conversion depends on its state.
+// How: the URDF is loaded (LoadVehicleModel) and its thrusters are read by the
+// marine layer's reader (<fathom/marine/thruster_config.h>), the one the
+// thrusters plugin itself uses, on the same inputs the plugin host gives the
+// plugin: the model's <gazebo> blocks (its fathom::Thrusters block, or its
+// gz-sim Thruster blocks) and the joints' child-link poses and axes in body
+// FRD (LinkInBodyFrd). So the thrust curve (forward/reverse coefficients or a
+// table), max_rpm and dead_zone are read exactly as the plugin reads them, and
+// the conversion is the plugin's thruster model (<fathom/marine/
+// thruster_model.h>) evaluated in steady state. No world, no simulation.
 //
 // Frames and units: body FRD, about the body origin (the URDF base_link
 // origin). tau = [X Y Z K M N] in N and N m; tau = T f with T the 6 x n
@@ -32,53 +31,47 @@
 // constant), the identified model absorbs that lag into its added mass and
 // damping; logging the *measured* RPM avoids it.
 //
-// Errors: FromModel throws fathom::InputError naming the URDF when it has no
-// thrusters or the plugin cannot be configured on it; Wrench/Thrusts throw
-// InputError for a wrong number of commands or a non-finite one.
-// Thread safety: calls are serialised internally (copies share the plugin
-// instance). Each conversion is one step of the private world (microseconds):
-// convert a log once, not inside a cost function.
+// Errors: FromModel and ReadThrusters throw fathom::InputError naming the
+// URDF (file:line where the URDF has the fault) when it cannot be read or has
+// no thrusters or a bad thruster block; Wrench/Thrusts throw InputError for a
+// wrong number of commands or a non-finite one.
+// Thread safety: a ThrusterWrench is immutable after FromModel; its calls are
+// pure and may run concurrently.
 #ifndef FATHOM_SYSID_THRUSTER_WRENCH_H_
 #define FATHOM_SYSID_THRUSTER_WRENCH_H_
 
-#include <memory>
+#include <fathom/marine/thruster_config.h>
+#include <fathom/marine/thruster_model.h>
+
 #include <string>
 #include <utility>
 #include <vector>
 
 #include <Eigen/Dense>
 
+#include "sim/vehicle_model.h"
+
 namespace fathom::sysid {
 
 enum class ThrusterInput { kThrust, kRpm };  // newtons per thruster, or propeller RPM (signed)
 
-// What the thrusters plugin publishes once configured on a URDF.
-struct ThrusterLayout {
-  int count = 0;
-  // "thruster_geometry": 6 per thruster, position (m) then unit force
-  // direction of a positive thrust, body FRD.
-  std::vector<double> geometry;
-  // "thruster_limits": 2 per thruster, min and max steady thrust (N), the
-  // curve at the ends of the rotor range.
-  std::vector<double> limits;
-};
-
-// The thrusters of `urdf_path` as <plugin file="thrusters" KEY="VALUE" .../>
-// with `params` (in that order) reads them, e.g. {{"command", "thrust"}}.
-// Relative paths in `params` (a table) resolve against the working directory.
-// Throws InputError naming the URDF. Shared with `fathom vehicle`.
-ThrusterLayout ReadThrusterLayout(const std::string& urdf_path,
-                                  const std::vector<std::pair<std::string, std::string>>& params);
+// The thrusters of `model` as <plugin file="thrusters" KEY="VALUE" .../> with
+// `params` (in that order) reads them, e.g. {{"command", "thrust"}}: the
+// marine reader on the model's blocks and its links in body FRD. Relative
+// paths in `params` (a table) resolve against the working directory. Throws
+// InputError naming the URDF (and line). Shared with `fathom vehicle`.
+marine::ThrusterConfig ReadThrusters(const VehicleModel& model,
+                                     const std::vector<std::pair<std::string, std::string>>& params);
 
 class ThrusterWrench {
  public:
-  // Throws fathom::InputError naming the URDF if it has no fathom::Thrusters
-  // block (nor gz-sim Thruster blocks) or the plugin cannot be configured.
+  // Throws fathom::InputError naming the URDF if it cannot be loaded, has no
+  // fathom::Thrusters block (nor gz-sim Thruster blocks) or a bad one.
   static ThrusterWrench FromModel(const std::string& urdf_path);
 
-  int count() const { return n_; }
+  int count() const { return thrust_.size(); }
   // T, body FRD, tau = T f (columns [d_i ; r_i x d_i]).
-  const Eigen::Matrix<double, 6, Eigen::Dynamic>& configuration() const { return T_; }
+  const Eigen::Matrix<double, 6, Eigen::Dynamic>& configuration() const { return thrust_.configuration(); }
   // Thruster i (0-based): position (m) and unit force direction, body FRD;
   // steady thrust range (N).
   Eigen::Vector3d position(int i) const;
@@ -97,15 +90,14 @@ class ThrusterWrench {
   Eigen::Matrix<double, 6, 1> Wrench(const std::vector<double>& commands, ThrusterInput input) const;
 
  private:
-  class Evaluator;  // the plugin in its private world (thruster_wrench.cc)
   ThrusterWrench() = default;
-  void Evaluate(const std::vector<double>& commands, ThrusterInput input, Eigen::VectorXd* thrust,
-                Eigen::Matrix<double, 6, 1>* wrench) const;
+  const marine::Thruster& At(int i) const;
+  Eigen::VectorXd Evaluate(const std::vector<double>& commands, ThrusterInput input) const;
 
-  int n_ = 0;
-  Eigen::Matrix<double, 6, Eigen::Dynamic> T_;
-  std::vector<double> geometry_, limits_;
-  std::shared_ptr<Evaluator> thrust_eval_, rpm_eval_;
+  // The model's thrusters with command="thrust" and with command="rpm"
+  // (zero-order dynamics, no delay; only steady states are evaluated).
+  marine::ThrusterBank thrust_, rpm_;
+  bool has_rpm_ = false;
   std::string rpm_error_;  // why RPM input is unavailable, if it is
 };
 

@@ -36,23 +36,25 @@ fathom_test(test_vehicle_model sim/test_vehicle_model.cc)
 fathom_test(test_plugin_host sim/test_plugin_host.cc)
 fathom_test(test_model_state sim/test_model_state.cc)
 fathom_test(test_csv_log sim/test_csv_log.cc)
-# One unit-test file per plugin: tests/plugins/test_<name>.cc.
-foreach(p IN LISTS FATHOM_PLUGINS)
-  if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/plugins/test_${p}.cc")
-    fathom_test(test_${p} plugins/test_${p}.cc)
-  endif()
-  if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/controllers/test_${p}.cc")
-    fathom_test(test_${p} controllers/test_${p}.cc)
-  endif()
+# One unit-test file per plugin: tests/plugins/test_<name>.cc, tests/controllers/test_<name>.cc
+# (listed: a missing file is a configure error).
+foreach(p IN ITEMS scripted_wrench hydrodynamics restoring current disturbance thrusters state_sensor metrics)
+  fathom_test(test_${p} plugins/test_${p}.cc)
 endforeach()
-if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/controllers/test_path.cc")
-  fathom_test(test_path controllers/test_path.cc)
-endif()
+foreach(p IN ITEMS pid smc_simple smc_improved references static_allocation qp_allocation los aguiar romulo path)
+  fathom_test(test_${p} controllers/test_${p}.cc)
+endforeach()
 fathom_test(test_run_world integration/test_run_world.cc)
 fathom_test(test_closed_loop integration/test_closed_loop.cc)
 add_dependencies(test_plugin_host test_abi_mismatch test_size_mismatch test_no_entry test_probe test_constant_ctrl)
 add_dependencies(test_run_world test_probe test_constant_ctrl fathom)
 target_compile_definitions(test_run_world PRIVATE FATHOM_EXE="$<TARGET_FILE:fathom>")
+
+# The layer order of the tree (tests/layering_test.py): SDK < sim < {plugins, controllers},
+# sim < render, sysid < app, checked on every #include outside tests/ and bench/;
+# the self-check plants a violation of each rule and expects it reported.
+add_test(NAME layering COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/layering_test.py --root ${CMAKE_SOURCE_DIR})
+add_test(NAME layering_self_check COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/layering_test.py --self-check)
 
 # The CLI end to end: exit codes, output files, determinism.
 add_test(NAME cli_end_to_end

@@ -64,8 +64,8 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "../path_common/guidance_state.h"
-#include "../path_common/path.h"
+#include "controllers/path_common/guidance_state.h"
+#include "controllers/path_common/path.h"
 
 namespace fathom::aguiar {
 

@@ -23,6 +23,7 @@
 #ifndef FATHOM_CONTROLLERS_ALLOCATION_COMMON_ALLOCATOR_IO_H_
 #define FATHOM_CONTROLLERS_ALLOCATION_COMMON_ALLOCATOR_IO_H_
 
+#include <fathom/marine/configuration_matrix.h>
 #include <fathom/plugin.hpp>
 #include <fathom/signals.h>
 
@@ -34,15 +35,13 @@
 #include <string>
 #include <vector>
 
-#include "configuration_matrix.h"
-
 namespace fathom::allocation {
 
 constexpr int kThrustUnit = 2;  // "thruster_cmd_unit": 0 rpm, 1 percent, 2 thrust (N), 3 pwm
 
 struct ThrusterSetup {
   int n = 0;
-  Matrix6Xd T;             // configuration matrix, all six rows
+  marine::Matrix6Xd T;     // configuration matrix, all six rows
   Eigen::VectorXd lo, hi;  // thrust limits (N)
   double* cmd = nullptr;   // "thruster_cmd"
   const double* tau = nullptr;
@@ -80,7 +79,7 @@ inline ThrusterSetup ReadThrusters(const Host& host, const std::string& plugin) 
   const double* geometry = host.Signal("thruster_geometry", 6 * s.n);
   const double* limits = host.Signal("thruster_limits", 2 * s.n);
   try {
-    s.T = ConfigurationFromGeometry(geometry, s.n);
+    s.T = marine::ConfigurationFromGeometry(geometry, s.n);
   } catch (const std::invalid_argument& e) {
     throw ParamError("", 0, std::string("thruster_geometry: ") + e.what());
   }
@@ -105,7 +104,7 @@ inline ThrusterSetup ReadThrusters(const Host& host, const std::string& plugin) 
 
 inline std::vector<int> ReadRows(const Params& params) {
   try {
-    return ParseRows(params.String("rows", "all"));
+    return marine::ParseRows(params.String("rows", "all"));
   } catch (const std::invalid_argument& e) {
     throw ParamError("rows", params.Line("rows"), e.what());
   }
@@ -126,10 +125,10 @@ inline Eigen::VectorXd ReadThrusterWeights(const Params& params, const std::stri
 
 // The allocated rows must be independent for the pseudo-inverse; the error
 // suggests a subset that is.
-inline std::string RankAdvice(const Matrix6Xd& T, const std::vector<int>& rows, int rank) {
-  return "rows " + RowsText(rows) + " of the configuration matrix T have rank " + std::to_string(rank) +
+inline std::string RankAdvice(const marine::Matrix6Xd& T, const std::vector<int>& rows, int rank) {
+  return "rows " + marine::RowsText(rows) + " of the configuration matrix T have rank " + std::to_string(rank) +
          ": the thrusters cannot set these wrench components independently (`fathom vehicle MODEL` prints T). "
-         "Allocate independent rows, e.g. rows=\"" + RowsText(IndependentRows(T, rows)) + "\"";
+         "Allocate independent rows, e.g. rows=\"" + marine::RowsText(marine::IndependentRows(T, rows)) + "\"";
 }
 
 // Log columns and metrics shared by the allocators.
@@ -143,7 +142,7 @@ class AllocationRecord {
     for (int i = 0; i < n; ++i) host.LogColumn("f_" + std::to_string(i + 1), &f_[static_cast<size_t>(i)]);
     for (int i = 0; i < n; ++i) host.LogColumn("sat_" + std::to_string(i + 1), &sat_[static_cast<size_t>(i)]);
     for (size_t k = 0; k < rows.size(); ++k)
-      host.LogColumn(std::string("alloc_err_") + RowNames()[static_cast<size_t>(rows[k])], &err_[k]);
+      host.LogColumn(std::string("alloc_err_") + marine::RowNames()[static_cast<size_t>(rows[k])], &err_[k]);
     Reset();
   }
   void Reset() {
@@ -178,7 +177,7 @@ class AllocationRecord {
     host.Metric("sat_time_any", sat_any_);
     double worst = 0.0;
     for (size_t r = 0; r < max_err_.size(); ++r) {
-      host.Metric(std::string("max_alloc_err_") + RowNames()[static_cast<size_t>(rows_[r])], max_err_[r]);
+      host.Metric(std::string("max_alloc_err_") + marine::RowNames()[static_cast<size_t>(rows_[r])], max_err_[r]);
       worst = std::max(worst, max_err_[r]);
     }
     host.Metric("max_alloc_err", worst);
@@ -212,13 +211,13 @@ class TauReader {
   const Eigen::VectorXd& Read() {
     for (int k = 0; k < 6; ++k)
       if (!std::isfinite(tau_[k]))
-        throw std::runtime_error(std::string("tau_") + RowNames()[static_cast<size_t>(k)] + " is not a finite number");
+        throw std::runtime_error(std::string("tau_") + marine::RowNames()[static_cast<size_t>(k)] + " is not a finite number");
     for (size_t r = 0; r < rows_.size(); ++r) tau_s_[static_cast<Eigen::Index>(r)] = tau_[rows_[r]];
     if (!warned_ && rows_.size() < 6) {
       for (int k = 0; k < 6; ++k) {
         if (tau_[k] == 0.0 || std::find(rows_.begin(), rows_.end(), k) != rows_.end()) continue;
-        host_->Warn(std::string("tau_") + RowNames()[static_cast<size_t>(k)] + " = " + FormatDouble(tau_[k]) +
-                    " is ignored: " + plugin_ + " allocates rows=\"" + RowsText(rows_) + "\" only");
+        host_->Warn(std::string("tau_") + marine::RowNames()[static_cast<size_t>(k)] + " = " + FormatDouble(tau_[k]) +
+                    " is ignored: " + plugin_ + " allocates rows=\"" + marine::RowsText(rows_) + "\" only");
         warned_ = true;
         break;
       }

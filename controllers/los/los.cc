@@ -4,7 +4,7 @@
 #include <string>
 #include <vector>
 
-#include "../path_common/guidance_io.h"
+#include "controllers/path_common/guidance_io.h"
 #include "los_law.h"
 
 namespace {

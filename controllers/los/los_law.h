@@ -54,8 +54,8 @@
 #include <algorithm>
 #include <cmath>
 
-#include "../path_common/path.h"
-#include "../path_common/section_switcher.h"
+#include "controllers/path_common/path.h"
+#include "controllers/path_common/section_switcher.h"
 
 namespace fathom::los {
 

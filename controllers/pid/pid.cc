@@ -1,4 +1,5 @@
 // pid: the manual is controllers/pid/pid_law.h.
+#include <fathom/marine/names.h>
 #include <fathom/plugin.hpp>
 
 #include <array>
@@ -16,31 +17,35 @@ using fathom::ParamSpec;
 using fathom::Params;
 namespace pid = fathom::pid;
 
-// One loop kind: its element name, the state it measures, the wrench
-// component it drives, its log variable and units.
+// One loop kind: its element name, the state it measures (its log variable
+// is that state's name), the wrench component it drives and units.
 struct LoopDef {
   const char* name;
   int state;
   int wrench;
-  const char* var;
   bool angle;
   const char* in;   // unit of the controlled variable
   const char* out;  // unit of the output
 };
 constexpr int kNumLoops = 8;
 const std::array<LoopDef, kNumLoops> kLoops = {{
-    {"surge", FATHOM_U, FATHOM_TX, "u", false, "m/s", "N"},
-    {"sway", FATHOM_V, FATHOM_TY, "v", false, "m/s", "N"},
-    {"heave", FATHOM_W, FATHOM_TZ, "w", false, "m/s", "N"},
-    {"depth", FATHOM_Z, FATHOM_TZ, "z", false, "m", "N"},
-    {"roll", FATHOM_ROLL, FATHOM_TK, "roll", true, "rad", "N m"},
-    {"pitch", FATHOM_PITCH, FATHOM_TM, "pitch", true, "rad", "N m"},
-    {"yaw", FATHOM_YAW, FATHOM_TN, "yaw", true, "rad", "N m"},
-    {"yaw_rate", FATHOM_R, FATHOM_TN, "r", false, "rad/s", "N m"},
+    {"surge", FATHOM_U, FATHOM_TX, false, "m/s", "N"},
+    {"sway", FATHOM_V, FATHOM_TY, false, "m/s", "N"},
+    {"heave", FATHOM_W, FATHOM_TZ, false, "m/s", "N"},
+    {"depth", FATHOM_Z, FATHOM_TZ, false, "m", "N"},
+    {"roll", FATHOM_ROLL, FATHOM_TK, true, "rad", "N m"},
+    {"pitch", FATHOM_PITCH, FATHOM_TM, true, "rad", "N m"},
+    {"yaw", FATHOM_YAW, FATHOM_TN, true, "rad", "N m"},
+    {"yaw_rate", FATHOM_R, FATHOM_TN, false, "rad/s", "N m"},
 }};
-// The wrench components, and a dofs= word that owns each.
-const char* const kWrenchName[6] = {"X (surge force)", "Y (sway force)", "Z (heave force)",
-                                    "K (roll moment)", "M (pitch moment)", "N (yaw moment)"};
+// The log variable of a loop: u v w z roll pitch yaw r.
+std::string Var(const LoopDef& L) { return fathom::marine::kStateNames[static_cast<size_t>(L.state)]; }
+// The wrench components (X Y Z K M N), and a dofs= word that owns each.
+const char* const kWrenchWhat[6] = {"surge force", "sway force", "heave force",
+                                    "roll moment", "pitch moment", "yaw moment"};
+std::string WrenchName(int k) {
+  return std::string(fathom::marine::kWrenchNames[static_cast<size_t>(k)]) + " (" + kWrenchWhat[k] + ")";
+}
 const char* const kDofWord[6] = {"u", "v", "z", "roll", "pitch", "yaw"};
 
 class Pid {
@@ -85,13 +90,13 @@ class Pid {
       const Params& g = groups[0];
       if (!host.owns(L.wrench))
         throw ParamError(L.name, g.line(),
-                         std::string("<") + L.name + "> drives " + kWrenchName[L.wrench] +
+                         std::string("<") + L.name + "> drives " + WrenchName(L.wrench) +
                              ", which this instance does not own: add '" + kDofWord[L.wrench] +
                              "' to the plugin's dofs=\"...\" or remove the loop");
       if (wrench_loop[L.wrench] >= 0)
         throw ParamError(L.name, g.line(),
                          std::string("<") + L.name + "> and <" + kLoops[wrench_loop[L.wrench]].name + "> (line " +
-                             std::to_string(wrench_line[L.wrench]) + ") both drive " + kWrenchName[L.wrench] +
+                             std::to_string(wrench_line[L.wrench]) + ") both drive " + WrenchName(L.wrench) +
                              ": one loop per wrench component");
       wrench_loop[L.wrench] = i;
       wrench_line[L.wrench] = g.line();
@@ -113,8 +118,8 @@ class Pid {
     ref_dot_ = host.Signal(FATHOM_SIG_REF_DOT, FATHOM_STATE_SIZE);
     for (int i = 0; i < kNumLoops; ++i) {
       if (!loops_[i].active) continue;
-      host.LogColumn(std::string("ref_") + kLoops[i].var, &loops_[i].ref_log);
-      host.LogColumn(std::string("err_") + kLoops[i].var, &loops_[i].err_log);
+      host.LogColumn("ref_" + Var(kLoops[i]), &loops_[i].ref_log);
+      host.LogColumn("err_" + Var(kLoops[i]), &loops_[i].err_log);
     }
   }
 
@@ -146,7 +151,7 @@ class Pid {
     for (int i = 0; i < kNumLoops; ++i) {
       const Loop& l = loops_[i];
       if (!l.active || l.updates == 0) continue;
-      const std::string v = kLoops[i].var;
+      const std::string v = Var(kLoops[i]);
       host.Metric("rms_err_" + v, std::sqrt(l.sum_sq / static_cast<double>(l.updates)));
       host.Metric("max_err_" + v, l.max_abs);
       host.Metric("sat_time_" + v, l.sat_time);

@@ -8,7 +8,7 @@
 // -/+max_rpm), so the thrusts it commands are always reachable; when tau is
 // not, Q decides which wrench rows give way (thesis §5.2.5: Q1 = diag{2000,
 // 200, 200, 200, 200, 20} keeps surge and lets yaw go). The math, the solver
-// and its manual: controllers/allocation_common/qp_allocator.h and box_qp.h;
+// and its manual: <fathom/marine/qp_allocator.h> and box_qp.h;
 // docs/controllers/allocation.md explains why the solver is written here and
 // how fast it is (bench/bench_allocation.cc).
 //
@@ -40,19 +40,20 @@
 //     ...controllers...
 //     <plugin file="qp_allocation" rows="X Y N"><Q>2000 200 200 200 200 20</Q></plugin>
 //   </vehicle>
+#include <fathom/marine/configuration_matrix.h>
+#include <fathom/marine/qp_allocator.h>
 #include <fathom/plugin.hpp>
 
 #include <algorithm>
 #include <string>
 #include <vector>
 
-#include "../allocation_common/allocator_io.h"
-#include "../allocation_common/configuration_matrix.h"
-#include "../allocation_common/qp_allocator.h"
+#include "controllers/allocation_common/allocator_io.h"
 
 namespace {
 
 namespace alloc = fathom::allocation;
+namespace marine = fathom::marine;
 using fathom::Param;
 using fathom::ParamError;
 using fathom::Params;
@@ -74,7 +75,7 @@ class QpAllocation {
     host_ = &host;
     const alloc::ThrusterSetup setup = alloc::ReadThrusters(host, "qp_allocation");
     rows_ = alloc::ReadRows(params);
-    const Eigen::MatrixXd T_s = alloc::SelectRows(setup.T, rows_);
+    const Eigen::MatrixXd T_s = marine::SelectRows(setup.T, rows_);
     const Eigen::VectorXd w = alloc::ReadThrusterWeights(params, "W", setup.n);
     const std::vector<double> q6 = params.Vector("Q", {200, 200, 200, 200, 200, 200}, 6);
     Eigen::VectorXd q(static_cast<Eigen::Index>(rows_.size()));
@@ -85,10 +86,10 @@ class QpAllocation {
     }
     const double beta = params.Double("beta", 0.0);
     if (!(beta >= 0.0)) throw ParamError("beta", params.Line("beta"), "expected beta >= 0, got '" + params.String("beta") + "'");
-    const int rank = alloc::Rank(T_s);
+    const int rank = marine::Rank(T_s);
     if (rank < static_cast<int>(rows_.size()))
       host.Warn(alloc::RankAdvice(setup.T, rows_, rank) + ". qp_allocation still runs: Q decides which of them give way");
-    allocator_ = alloc::QpAllocator(T_s, w, q, beta, setup.lo, setup.hi);
+    allocator_ = marine::QpAllocator(T_s, w, q, beta, setup.lo, setup.hi);
     cmd_ = setup.cmd;
     n_ = setup.n;
     tau_.Configure(host, setup.tau, rows_, "qp_allocation");
@@ -105,7 +106,7 @@ class QpAllocation {
   }
 
   void Step(const fathom::StepInfo& info) {
-    const alloc::QpSolution& s = allocator_.Solve(tau_.Read());
+    const marine::QpSolution& s = allocator_.Solve(tau_.Read());
     for (int i = 0; i < n_; ++i) cmd_[i] = s.f[i];
     iters_ = s.iterations;
     max_iters_ = std::max(max_iters_, s.iterations);
@@ -127,7 +128,7 @@ class QpAllocation {
  private:
   const fathom::Host* host_ = nullptr;
   std::vector<int> rows_;
-  alloc::QpAllocator allocator_;
+  marine::QpAllocator allocator_;
   alloc::TauReader tau_;
   alloc::AllocationRecord record_;
   double* cmd_ = nullptr;

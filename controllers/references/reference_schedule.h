@@ -40,6 +40,8 @@
 #ifndef FATHOM_CONTROLLERS_REFERENCES_REFERENCE_SCHEDULE_H_
 #define FATHOM_CONTROLLERS_REFERENCES_REFERENCE_SCHEDULE_H_
 
+#include <fathom/marine/names.h>
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -49,16 +51,9 @@
 
 namespace fathom::references {
 
-inline const std::array<const char*, 12>& VariableNames() {
-  static const std::array<const char*, 12> kNames = {"x", "y", "z", "roll", "pitch", "yaw",
-                                                     "u", "v", "w", "p", "q", "r"};
-  return kNames;
-}
-inline int VariableIndex(const std::string& n) {
-  for (int i = 0; i < 12; ++i)
-    if (n == VariableNames()[i]) return i;
-  return -1;
-}
+// The state names (x y z roll pitch yaw u v w p q r), and the index of one (-1: none).
+inline const std::array<const char*, 12>& VariableNames() { return marine::kStateNames; }
+inline int VariableIndex(const std::string& n) { return marine::StateIndex(n); }
 
 struct Step {
   double at = 0.0;

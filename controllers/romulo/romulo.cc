@@ -6,8 +6,8 @@
 #include <string>
 #include <vector>
 
-#include "../path_common/guidance_io.h"
-#include "../path_common/virtual_target.h"
+#include "controllers/path_common/guidance_io.h"
+#include "controllers/path_common/virtual_target.h"
 #include "romulo_law.h"
 
 namespace {

@@ -24,12 +24,12 @@
 #ifndef FATHOM_CONTROLLERS_SMC_COMMON_PLUGIN_CONFIG_H_
 #define FATHOM_CONTROLLERS_SMC_COMMON_PLUGIN_CONFIG_H_
 
+#include <fathom/marine/channel_stats.h>
 #include <fathom/plugin.hpp>
 
 #include <string>
 #include <vector>
 
-#include "channel_stats.h"
 #include "model3dof.h"
 #include "reference_rates.h"
 
@@ -211,7 +211,7 @@ inline double PositiveParam(const Params& p, const std::string& key, double def)
 }
 
 // Per owned channel: rms_err_<d>, max_err_<d>, max_s_<d>, chatter_<d> into summary.json.
-inline void ReportChannelMetrics(Host& host, const OwnedChannels& owned, const ChannelStats (&stats)[3]) {
+inline void ReportChannelMetrics(Host& host, const OwnedChannels& owned, const marine::ChannelStats (&stats)[3]) {
   static const char* const kNames[3] = {"u", "v", "yaw"};
   for (int i = 0; i < 3; ++i) {
     if (!owned.owns(i)) continue;

@@ -1,9 +1,9 @@
 // smc_improved: the manual is controllers/smc_improved/smc_improved_law.h.
+#include <fathom/marine/channel_stats.h>
 #include <fathom/plugin.hpp>
 
-#include "../smc_common/channel_stats.h"
-#include "../smc_common/plugin_config.h"
-#include "../smc_common/reference_rates.h"
+#include "controllers/smc_common/plugin_config.h"
+#include "controllers/smc_common/reference_rates.h"
 #include "smc_improved_law.h"
 
 namespace {
@@ -139,7 +139,7 @@ class SmcImproved {
   smc::ImprovedSmc controller_;
   smc::ReferenceRateEstimator rates_;
   smc::OwnedChannels owned_;
-  smc::ChannelStats stats_[3];
+  fathom::marine::ChannelStats stats_[3];
   double metrics_from_ = 0.0;
   Log log_;
   const double* state_ = nullptr;

@@ -84,7 +84,7 @@
 // tau1av_yaw (err_alpha = alpha~ in m, z_* the fading term, tau1av_* the
 // filtered switching term in N or N m). Metrics (Finish, owned DOFs, updates
 // from metrics_from on): rms_err_<d>, max_err_<d>, max_s_<d>, chatter_<d>
-// (total variation of tau per second, ../smc_common/channel_stats.h).
+// (total variation of tau per second, <fathom/marine/channel_stats.h>).
 //
 // Examples:
 //   <!-- MEDUSA, thesis Table 5.2 (the defaults), 25 % model error -->
@@ -100,9 +100,9 @@
 
 #include <cmath>
 
-#include "../smc_common/discrete.h"
-#include "../smc_common/model3dof.h"
-#include "../smc_common/switching.h"
+#include "controllers/smc_common/discrete.h"
+#include "controllers/smc_common/model3dof.h"
+#include "controllers/smc_common/switching.h"
 
 namespace fathom::smc {
 

@@ -1,9 +1,9 @@
 // smc_simple: the manual is controllers/smc_simple/smc_simple_law.h.
+#include <fathom/marine/channel_stats.h>
 #include <fathom/plugin.hpp>
 
-#include "../smc_common/channel_stats.h"
-#include "../smc_common/plugin_config.h"
-#include "../smc_common/reference_rates.h"
+#include "controllers/smc_common/plugin_config.h"
+#include "controllers/smc_common/reference_rates.h"
 #include "smc_simple_law.h"
 
 namespace {
@@ -110,7 +110,7 @@ class SmcSimple {
   smc::ReferenceRateEstimator rates_;
   smc::OwnedChannels owned_;
   smc::SimpleSmcOutput out_;
-  smc::ChannelStats stats_[3];
+  fathom::marine::ChannelStats stats_[3];
   double ref_log_[3] = {0, 0, 0};
   double metrics_from_ = 0.0;
   const double* state_ = nullptr;

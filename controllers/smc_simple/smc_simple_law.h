@@ -62,7 +62,7 @@
 // Log columns (owned DOFs only): ref_u err_u s_u, ref_v err_v s_v,
 // ref_yaw err_yaw s_yaw. Metrics (Finish, owned DOFs, updates from
 // metrics_from on): rms_err_<d>, max_err_<d>, max_s_<d>, chatter_<d> (total
-// variation of tau per second, ../smc_common/channel_stats.h), d = u, v, yaw.
+// variation of tau per second, <fathom/marine/channel_stats.h>), d = u, v, yaw.
 //
 // Example (thesis §5.1, MEDUSA, Table 5.1, 25 % model error):
 //   <plugin file="smc_simple" rate="10" dofs="u v yaw" vehicle="medusa" model_error="1.25">
@@ -73,9 +73,9 @@
 #ifndef FATHOM_CONTROLLERS_SMC_SIMPLE_SMC_SIMPLE_LAW_H_
 #define FATHOM_CONTROLLERS_SMC_SIMPLE_SMC_SIMPLE_LAW_H_
 
-#include "../smc_common/discrete.h"
-#include "../smc_common/model3dof.h"
-#include "../smc_common/switching.h"
+#include "controllers/smc_common/discrete.h"
+#include "controllers/smc_common/model3dof.h"
+#include "controllers/smc_common/switching.h"
 
 namespace fathom::smc {
 

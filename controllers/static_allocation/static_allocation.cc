@@ -2,7 +2,7 @@
 // "tau" becomes one thrust per thruster by the weighted pseudo-inverse of the
 // configuration matrix (thesis eq. 2.42-2.44, the thesis's "static"
 // allocation), then fitted to the thrust limits. The math and its manual are
-// in controllers/allocation_common/pseudo_inverse.h (allocation) and
+// in <fathom/marine/pseudo_inverse.h> (allocation) and
 // configuration_matrix.h (T from the URDF); docs/controllers/allocation.md
 // compares it with qp_allocation.
 //
@@ -38,19 +38,20 @@
 //     <plugin file="smc_improved" rate="10" dofs="u v yaw"> ... </plugin>
 //     <plugin file="static_allocation" rows="X Y N" saturation="scale"/>
 //   </vehicle>
+#include <fathom/marine/configuration_matrix.h>
+#include <fathom/marine/pseudo_inverse.h>
 #include <fathom/plugin.hpp>
 
 #include <algorithm>
 #include <string>
 #include <vector>
 
-#include "../allocation_common/allocator_io.h"
-#include "../allocation_common/configuration_matrix.h"
-#include "../allocation_common/pseudo_inverse.h"
+#include "controllers/allocation_common/allocator_io.h"
 
 namespace {
 
 namespace alloc = fathom::allocation;
+namespace marine = fathom::marine;
 using fathom::Param;
 using fathom::ParamError;
 using fathom::Params;
@@ -70,17 +71,17 @@ class StaticAllocation {
   void Configure(const Params& params, fathom::Host& host) {
     const alloc::ThrusterSetup setup = alloc::ReadThrusters(host, "static_allocation");
     rows_ = alloc::ReadRows(params);
-    const Eigen::MatrixXd T_s = alloc::SelectRows(setup.T, rows_);
-    const int rank = alloc::Rank(T_s);
+    const Eigen::MatrixXd T_s = marine::SelectRows(setup.T, rows_);
+    const int rank = marine::Rank(T_s);
     if (rank < static_cast<int>(rows_.size()))
       throw ParamError("rows", params.Line("rows"), alloc::RankAdvice(setup.T, rows_, rank));
     const Eigen::VectorXd w = alloc::ReadThrusterWeights(params, "W", setup.n);
     const std::string sat = params.String("saturation", "scale");
-    alloc::Saturation policy = alloc::Saturation::kScale;
-    if (sat == "clip") policy = alloc::Saturation::kClip;
+    marine::Saturation policy = marine::Saturation::kScale;
+    if (sat == "clip") policy = marine::Saturation::kClip;
     else if (sat != "scale")
       throw ParamError("saturation", params.Line("saturation"), "expected scale or clip, got '" + sat + "'");
-    allocator_ = alloc::StaticAllocator(T_s, w, setup.lo, setup.hi, policy);
+    allocator_ = marine::StaticAllocator(T_s, w, setup.lo, setup.hi, policy);
     cmd_ = setup.cmd;
     n_ = setup.n;
     tau_.Configure(host, setup.tau, rows_, "static_allocation");
@@ -98,7 +99,7 @@ class StaticAllocation {
 
   void Step(const fathom::StepInfo& info) {
     const Eigen::VectorXd& tau_s = tau_.Read();
-    const alloc::Saturated r = allocator_.Allocate(tau_s);
+    const marine::Saturated r = allocator_.Allocate(tau_s);
     for (int i = 0; i < n_; ++i) cmd_[i] = r.f[i];
     err_.noalias() = allocator_.T() * r.f;
     err_ -= tau_s;
@@ -114,7 +115,7 @@ class StaticAllocation {
 
  private:
   std::vector<int> rows_;
-  alloc::StaticAllocator allocator_;
+  marine::StaticAllocator allocator_;
   alloc::TauReader tau_;
   alloc::AllocationRecord record_;
   Eigen::VectorXd err_;

@@ -1,10 +1,10 @@
 // hydrodynamics: the manual is plugins/hydrodynamics/hydro_coefficients.h.
+#include <fathom/marine/gazebo_block.h>
 #include <fathom/plugin.hpp>
 
 #include <Eigen/Eigenvalues>
 #include <set>
 
-#include "../common/gazebo_block.h"
 #include "hydro_coefficients.h"
 
 namespace {
@@ -35,8 +35,9 @@ class Hydrodynamics {
   void Configure(const fathom::Params& params, fathom::Host& host) {
     const fathom_vehicle_info* v = host.vehicle();
     if (!v) throw std::runtime_error("hydrodynamics is a vehicle plugin: put it inside a <vehicle>");
-    const auto gz = fathom::plugins::ParseGazeboPlugins(host.ModelBlocks());
-    const fathom::plugins::GazeboPlugin* block = fathom::plugins::FindGazeboPlugin(gz, fathom::plugins::HydrodynamicsBlockNames());
+    const auto gz = fathom::marine::ParseGazeboPlugins(host.ModelBlocks());
+    const fathom::marine::GazeboPlugin* block =
+        fathom::marine::FindGazeboPlugin(gz, fathom::marine::HydrodynamicsBlockNames());
     std::map<std::string, double> named;
     bool use_added_mass = true, use_coriolis = true;
     if (!block) {

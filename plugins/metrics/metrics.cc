@@ -1,4 +1,6 @@
 // metrics: the manual is plugins/metrics/run_metrics.h.
+#include <fathom/marine/channel_stats.h>
+#include <fathom/marine/names.h>
 #include <fathom/plugin.hpp>
 
 #include <array>
@@ -6,7 +8,6 @@
 #include <string>
 #include <vector>
 
-#include "../../controllers/smc_common/channel_stats.h"
 #include "run_metrics.h"
 
 namespace {
@@ -17,9 +18,8 @@ using fathom::ParamSpec;
 using fathom::Params;
 namespace m = fathom::metrics;
 
-const std::array<const char*, 12> kVars = {"x", "y", "z", "roll", "pitch", "yaw",
-                                           "u", "v", "w", "p", "q", "r"};
-const std::array<const char*, 6> kTau = {"X", "Y", "Z", "K", "M", "N"};
+const auto& kVars = fathom::marine::kStateNames;  // x y z roll pitch yaw u v w p q r
+const auto& kTau = fathom::marine::kWrenchNames;   // X Y Z K M N
 bool IsAngle(int i) { return i == FATHOM_ROLL || i == FATHOM_PITCH || i == FATHOM_YAW; }
 
 class Metrics {
@@ -50,9 +50,7 @@ class Metrics {
       std::string w;
       std::vector<std::string> names(kVars.begin(), kVars.end());
       while (in >> w) {
-        int idx = -1;
-        for (int i = 0; i < 12; ++i)
-          if (w == kVars[i]) idx = i;
+        const int idx = fathom::marine::StateIndex(w);
         if (idx < 0)
           throw ParamError("refs", params.Line("refs"),
                            "unknown reference variable '" + w + "'" + fathom::DidYouMean(w, names));
@@ -201,7 +199,7 @@ class Metrics {
   const double* tau_ = nullptr;
   const double* thrust_ = nullptr;
   const double* limits_ = nullptr;
-  std::array<fathom::smc::ChannelStats, 6> chatter_;
+  std::array<fathom::marine::ChannelStats, 6> chatter_;
   std::vector<double> sat_time_;
   double sat_any_ = 0.0;
   double sat_count_ = 0.0;

@@ -35,7 +35,7 @@
 //   chatter_tau_<c>   total variation of tau component c per second,
 //                     sum_k |tau_c[k] - tau_c[k-1]| / (t_last - t_first), N/s or
 //                     N m/s, c = X Y Z K M N; the definition of the SMC plugins'
-//                     chatter_<d> (controllers/smc_common/channel_stats.h, reused).
+//                     chatter_<d> (<fathom/marine/channel_stats.h>, reused).
 //                     A smooth command adds about |tau_end - tau_start| over the
 //                     run; a square wave of amplitude A and frequency f gives 4 A f.
 //   sat_time_<i>      seconds thruster i (1-based, as the thrust_<i> log column)

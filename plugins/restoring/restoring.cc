@@ -1,8 +1,8 @@
 // restoring: the manual is plugins/restoring/restoring_model.h.
+#include <fathom/marine/gazebo_block.h>
 #include <fathom/math/fossen.h>
 #include <fathom/plugin.hpp>
 
-#include "../common/gazebo_block.h"
 #include "restoring_model.h"
 
 namespace {
@@ -31,8 +31,8 @@ class Restoring {
     const double rho = host.world().water_density, g = host.world().gravity;
     double volume = v->mass / rho;
     Eigen::Vector3d cob_flu = FluToFrd(Eigen::Vector3d(v->cog));  // FRD<->FLU is its own inverse
-    const auto gz = fathom::plugins::ParseGazeboPlugins(host.ModelBlocks());
-    if (const auto* block = fathom::plugins::FindGazeboPlugin(gz, fathom::plugins::RestoringBlockNames())) {
+    const auto gz = fathom::marine::ParseGazeboPlugins(host.ModelBlocks());
+    if (const auto* block = fathom::marine::FindGazeboPlugin(gz, fathom::marine::RestoringBlockNames())) {
       for (const auto& e : block->elements) {
         const std::string where = std::string(v->model_path) + ": fathom::Restoring block: <" + e.name + ">";
         if (e.name == "volume" || e.name == "displaced_mass") {

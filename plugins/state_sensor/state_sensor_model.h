@@ -76,6 +76,7 @@
 #include <random>
 
 #include <Eigen/Core>
+#include <fathom/marine/names.h>
 #include <fathom/math/fossen.h>
 #include <fathom/math/random.h>
 
@@ -84,8 +85,8 @@ namespace fathom::sensor {
 using math::Gaussian;
 
 constexpr int kNumChannels = 12;
-inline const char* const kChannelNames[kNumChannels] = {"x", "y",     "z", "roll", "pitch", "yaw",
-                                                         "u", "v",     "w", "p",    "q",     "r"};
+// Channel i is state i: x y z roll pitch yaw u v w p q r.
+inline constexpr const std::array<const char*, kNumChannels>& kChannelNames = marine::kStateNames;
 enum Channel { kX = 0, kY, kZ, kRoll, kPitch, kYaw, kU, kV, kW, kP, kQ, kR };
 
 // Angle wrapped to (-pi, pi].

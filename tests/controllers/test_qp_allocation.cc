@@ -3,8 +3,11 @@
 // conditions (checked here, independently of the solver) and against the
 // pseudo-inverse when nothing saturates, the Q weighting, and the plugin in a
 // world with the BlueROV2 Heavy URDF.
-#include "controllers/allocation_common/qp_allocator.h"
+#include <fathom/marine/qp_allocator.h>
 
+#include <fathom/marine/box_qp.h>
+#include <fathom/marine/configuration_matrix.h>
+#include <fathom/marine/pseudo_inverse.h>
 #include <fathom/signals.h>
 #include <gtest/gtest.h>
 
@@ -15,9 +18,6 @@
 #include <string>
 #include <vector>
 
-#include "controllers/allocation_common/box_qp.h"
-#include "controllers/allocation_common/configuration_matrix.h"
-#include "controllers/allocation_common/pseudo_inverse.h"
 #include "sim/error.h"
 #include "allocation_world.h"
 #include "support/world_fixture.h"
@@ -25,10 +25,10 @@
 namespace fathom {
 namespace {
 
-using allocation::BoxQp;
-using allocation::Matrix6Xd;
-using allocation::QpAllocator;
-using allocation::QpSolution;
+using marine::BoxQp;
+using marine::Matrix6Xd;
+using marine::QpAllocator;
+using marine::QpSolution;
 using Eigen::MatrixXd;
 using Eigen::VectorXd;
 using Eigen::VectorXi;
@@ -50,7 +50,7 @@ Thrusters FromModel(const std::string& vehicle) {
   const double* limits = b.sim->signal(0, "thruster_limits");
   const int n = vehicle == "bluerov2_heavy" ? 8 : 6;
   Thrusters t;
-  t.T = allocation::ConfigurationFromGeometry(geometry, n);
+  t.T = marine::ConfigurationFromGeometry(geometry, n);
   t.lo.resize(n);
   t.hi.resize(n);
   for (int i = 0; i < n; ++i) t.lo[i] = limits[2 * i], t.hi[i] = limits[2 * i + 1];
@@ -171,7 +171,7 @@ VectorXd RandomTau(std::mt19937* rng, const MatrixXd& T, const VectorXd& lo, con
   std::normal_distribution<double> n01(0.0, 1.0);
   VectorXd tau(T.rows());
   for (Eigen::Index k = 0; k < tau.size(); ++k) tau[k] = n01(*rng) * (k < 3 ? 30.0 : 3.0);
-  const VectorXd f = allocation::WeightedPseudoInverse(T, VectorXd::Ones(T.cols())) * tau;
+  const VectorXd f = marine::WeightedPseudoInverse(T, VectorXd::Ones(T.cols())) * tau;
   return tau * (fill / Load(f, lo, hi));
 }
 
@@ -272,7 +272,7 @@ TEST(QpAllocator, UnsaturatedEqualsTheClosedFormAndTendsToThePseudoInverse) {
   const MatrixXd T = b.T;
   const VectorXd w = Vec({1, 2, 1, 2, 1, 1, 3, 1});
   const MatrixXd Winv = w.cwiseInverse().asDiagonal();
-  const MatrixXd pinv = allocation::WeightedPseudoInverse(T, w);
+  const MatrixXd pinv = marine::WeightedPseudoInverse(T, w);
   std::mt19937 rng(3);
   const VectorXd tau = RandomTau(&rng, T, b.lo, b.hi, 0.3);
   double previous = INFINITY;
@@ -388,14 +388,14 @@ TEST(QpAllocator, PeakTermLowersThePeakAndSpreadsTheLoad) {
 
 TEST(QpAllocator, QWeightingMovesTheErrorToTheCheaperRow) {
   const Thrusters& b = BlueRov();
-  const MatrixXd T = allocation::SelectRows(b.T, {0, 1, 5});  // thesis 3-DOF: X Y N
+  const MatrixXd T = marine::SelectRows(b.T, {0, 1, 5});  // thesis 3-DOF: X Y N
   const VectorXd lo = b.lo, hi = b.hi;
   const VectorXd w = VectorXd::Ones(8);
   // Thesis §5.2.5: surge and a strong yaw moment together exceed the
   // thrusters (each alone is within reach: 75.9 N of pure surge, 18.3 N m of
   // pure yaw).
   const VectorXd tau = Vec({60, 0, 10});
-  const VectorXd f_pinv = allocation::WeightedPseudoInverse(T, w) * tau;
+  const VectorXd f_pinv = marine::WeightedPseudoInverse(T, w) * tau;
   ASSERT_GT(Load(f_pinv, lo, hi), 1.4);  // well outside the feasible set
   const VectorXd q1 = Vec({2000, 200, 20});  // Q1 on X Y N
   const VectorXd q1_swapped = Vec({20, 200, 2000});
@@ -431,7 +431,7 @@ TEST(QpAllocator, SoftEqualityLeavesAFeasibleYawMomentShortWithQ1) {
   // BlueROV. With the stack's q = 200 the shortfall is 4.1 %.
   // (docs/controllers/allocation.md)
   const Thrusters& b = BlueRov();
-  const MatrixXd T = allocation::SelectRows(b.T, {0, 1, 5});
+  const MatrixXd T = marine::SelectRows(b.T, {0, 1, 5});
   const double tnn = T.row(2).squaredNorm();
   EXPECT_NEAR(tnn, 0.11666, 1e-4);
   for (const double qn : {20.0, 200.0}) {

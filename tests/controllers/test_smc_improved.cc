@@ -2,6 +2,7 @@
 // controllers/smc_common: pure-law tests call the headers directly; world
 // tests run the plugin on the thesis's planar 3-DOF model (mode="planar",
 // eq. 3.16) of MEDUSA and the BlueROV2 Heavy with the references plugin.
+#include <fathom/marine/channel_stats.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -14,7 +15,6 @@
 #include <string>
 #include <vector>
 
-#include "controllers/smc_common/channel_stats.h"
 #include "controllers/smc_common/discrete.h"
 #include "controllers/smc_common/model3dof.h"
 #include "controllers/smc_common/reference_rates.h"
@@ -217,7 +217,7 @@ TEST(SmcCommon, ReferenceRatesFromSignalOrNone) {
 }
 
 TEST(SmcCommon, ChannelStatsChatterIsTotalVariationPerSecond) {
-  smc::ChannelStats s;
+  marine::ChannelStats s;
   // tau switching +-2 every 0.1 s for 1 s: 10 jumps of 4 over 1 s = 40 /s.
   for (int k = 0; k <= 10; ++k) s.Add(0.1 * k, k % 2 ? 0.1 : -0.1, k % 2 ? 0.3 : -0.2, k % 2 ? 2.0 : -2.0);
   EXPECT_NEAR(s.chatter(), 40.0, 1e-12);
@@ -226,10 +226,10 @@ TEST(SmcCommon, ChannelStatsChatterIsTotalVariationPerSecond) {
   EXPECT_DOUBLE_EQ(s.max_s(), 0.3);
   EXPECT_EQ(s.count(), 11);
   // A smooth ramp from 0 to 5 over 10 s: 0.5 /s.
-  smc::ChannelStats ramp;
+  marine::ChannelStats ramp;
   for (int k = 0; k <= 100; ++k) ramp.Add(0.1 * k, 0, 0, 0.05 * k);
   EXPECT_NEAR(ramp.chatter(), 0.5, 1e-12);
-  smc::ChannelStats one;
+  marine::ChannelStats one;
   one.Add(1.0, 1.0, 1.0, 1.0);
   EXPECT_EQ(one.chatter(), 0.0);
 }

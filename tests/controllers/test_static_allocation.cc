@@ -2,8 +2,9 @@
 // the URDFs against the thesis (eq. 3.18-3.20) and VEHICLES.md, the weighted
 // pseudo-inverse against eq. 2.42-2.43 and its minimum-norm property, the two
 // saturation policies, and the plugin in a world with the BlueROV2 Heavy.
-#include "controllers/allocation_common/pseudo_inverse.h"
+#include <fathom/marine/pseudo_inverse.h>
 
+#include <fathom/marine/configuration_matrix.h>
 #include <fathom/signals.h>
 #include <gtest/gtest.h>
 
@@ -13,7 +14,6 @@
 #include <string>
 #include <vector>
 
-#include "controllers/allocation_common/configuration_matrix.h"
 #include "sim/error.h"
 #include "allocation_world.h"
 #include "support/world_fixture.h"
@@ -21,10 +21,10 @@
 namespace fathom {
 namespace {
 
-using allocation::Matrix6Xd;
-using allocation::Saturated;
-using allocation::Saturation;
-using allocation::StaticAllocator;
+using marine::Matrix6Xd;
+using marine::Saturated;
+using marine::Saturation;
+using marine::StaticAllocator;
 using Eigen::MatrixXd;
 using Eigen::VectorXd;
 
@@ -44,7 +44,7 @@ Thrusters FromModel(const std::string& vehicle, int n) {
   const double* geometry = b.sim->signal(0, "thruster_geometry");
   const double* limits = b.sim->signal(0, "thruster_limits");
   Thrusters t;
-  t.T = allocation::ConfigurationFromGeometry(geometry, n);
+  t.T = marine::ConfigurationFromGeometry(geometry, n);
   t.lo.resize(n);
   t.hi.resize(n);
   for (int i = 0; i < n; ++i) t.lo[i] = limits[2 * i], t.hi[i] = limits[2 * i + 1];
@@ -81,7 +81,7 @@ Eigen::Vector3d Eq319Column(double alpha_deg, double lx, double ly) {
 
 TEST(ConfigurationMatrix, BlueRov3DofBlockIsEq319WithTheVehiclesMdArms) {
   const Thrusters& b = BlueRov();
-  const MatrixXd T3 = allocation::SelectRows(b.T, allocation::ParseRows("X Y N"));
+  const MatrixXd T3 = marine::SelectRows(b.T, marine::ParseRows("X Y N"));
   ASSERT_EQ(T3.rows(), 3);
   ASSERT_EQ(T3.cols(), 8);
   // VEHICLES.md: T1 (0.1355, 0.1) -> (c, -s); T2 (0.1355, -0.1) -> (c, s);
@@ -127,7 +127,7 @@ TEST(ConfigurationMatrix, BlueRov6DofMatchesTheGeometry) {
     EXPECT_NEAR(b.T(4, c), x[i], 1e-12);
     EXPECT_NEAR(b.T(5, c), 0.0, 1e-15);
   }
-  EXPECT_EQ(allocation::Rank(b.T), 6);
+  EXPECT_EQ(marine::Rank(b.T), 6);
   // Limits: the T200 curve at +-3200 RPM (VEHICLES.md): 28.8 N forward, -24.9 N reverse.
   for (int i = 0; i < 8; ++i) {
     EXPECT_NEAR(b.hi[i], 2.8126e-6 * 3200.0 * 3200.0, 1e-9);
@@ -137,7 +137,7 @@ TEST(ConfigurationMatrix, BlueRov6DofMatchesTheGeometry) {
 
 TEST(ConfigurationMatrix, Medusa3DofBlockIsEq319WithEq320Arms) {
   const Thrusters m = FromModel("medusa", 6);
-  const MatrixXd T3 = allocation::SelectRows(m.T, {0, 1, 5});
+  const MatrixXd T3 = marine::SelectRows(m.T, {0, 1, 5});
   // Eq. 3.19 literally, with eq. 3.20: l_x = 0, l_1y = l_4y = -0.20, l_2y = l_3y = 0.20.
   const double l1y = -0.20, l2y = 0.20, l3y = 0.20, l4y = -0.20, lx = 0.0;
   MatrixXd eq319(3, 4);
@@ -146,23 +146,23 @@ TEST(ConfigurationMatrix, Medusa3DofBlockIsEq319WithEq320Arms) {
       -kC * lx - kC * l1y, kC * lx - kC * l2y, -kC * lx - kC * l3y, kC * lx - kC * l4y;
   EXPECT_LE((T3.leftCols(4) - eq319).cwiseAbs().maxCoeff(), 1e-12) << T3;
   EXPECT_EQ(T3.rightCols(2).cwiseAbs().maxCoeff(), 0.0);
-  EXPECT_EQ(allocation::Rank(T3), 3);
+  EXPECT_EQ(marine::Rank(T3), 3);
   // Six rows: the two vertical thrusters cannot set Z, K and M apart (rank 5),
   // and the advice keeps X Y Z K N.
-  EXPECT_EQ(allocation::Rank(m.T), 5);
-  EXPECT_EQ(allocation::RowsText(allocation::IndependentRows(m.T, allocation::ParseRows("all"))), "X Y Z K N");
+  EXPECT_EQ(marine::Rank(m.T), 5);
+  EXPECT_EQ(marine::RowsText(marine::IndependentRows(m.T, marine::ParseRows("all"))), "X Y Z K N");
 }
 
 TEST(ConfigurationMatrix, RowsAcceptTheHostsDofWords) {
-  EXPECT_EQ(allocation::ParseRows("X Y N"), (std::vector<int>{0, 1, 5}));
-  EXPECT_EQ(allocation::ParseRows("yaw u sway"), (std::vector<int>{0, 1, 5}));
-  EXPECT_EQ(allocation::ParseRows("all"), (std::vector<int>{0, 1, 2, 3, 4, 5}));
-  EXPECT_EQ(allocation::ParseRows("depth roll pitch"), (std::vector<int>{2, 3, 4}));
-  EXPECT_EQ(allocation::ParseRows("X X x"), (std::vector<int>{0}));
-  EXPECT_THROW(allocation::ParseRows("X Q"), std::invalid_argument);
-  EXPECT_THROW(allocation::ParseRows("  "), std::invalid_argument);
+  EXPECT_EQ(marine::ParseRows("X Y N"), (std::vector<int>{0, 1, 5}));
+  EXPECT_EQ(marine::ParseRows("yaw u sway"), (std::vector<int>{0, 1, 5}));
+  EXPECT_EQ(marine::ParseRows("all"), (std::vector<int>{0, 1, 2, 3, 4, 5}));
+  EXPECT_EQ(marine::ParseRows("depth roll pitch"), (std::vector<int>{2, 3, 4}));
+  EXPECT_EQ(marine::ParseRows("X X x"), (std::vector<int>{0}));
+  EXPECT_THROW(marine::ParseRows("X Q"), std::invalid_argument);
+  EXPECT_THROW(marine::ParseRows("  "), std::invalid_argument);
   const double bad[6] = {0, 0, 0, 0, 0, 0};
-  EXPECT_THROW(allocation::ConfigurationFromGeometry(bad, 1), std::invalid_argument);
+  EXPECT_THROW(marine::ConfigurationFromGeometry(bad, 1), std::invalid_argument);
 }
 
 // ---------------------------------------------------------------- eq. 2.42-2.43
@@ -170,15 +170,15 @@ TEST(ConfigurationMatrix, RowsAcceptTheHostsDofWords) {
 TEST(PseudoInverse, EqualsEq242AndEq243) {
   const Thrusters& b = BlueRov();
   for (const std::vector<int>& rows : {std::vector<int>{0, 1, 2, 3, 4, 5}, std::vector<int>{0, 1, 5}}) {
-    const MatrixXd T = allocation::SelectRows(b.T, rows);
+    const MatrixXd T = marine::SelectRows(b.T, rows);
     const VectorXd w = Vec({1.0, 2.0, 0.5, 1.5, 3.0, 1.0, 0.7, 1.2});
     const MatrixXd Winv = w.cwiseInverse().asDiagonal();
     const MatrixXd eq242 = Winv * T.transpose() * (T * Winv * T.transpose()).inverse();
-    const MatrixXd P = allocation::WeightedPseudoInverse(T, w);
+    const MatrixXd P = marine::WeightedPseudoInverse(T, w);
     EXPECT_LE((P - eq242).cwiseAbs().maxCoeff(), 1e-12);
     EXPECT_LE((T * P - MatrixXd::Identity(T.rows(), T.rows())).cwiseAbs().maxCoeff(), 1e-12);
     // W = I: the Moore-Penrose inverse T'(TT')^-1 (eq. 2.43).
-    const MatrixXd P1 = allocation::WeightedPseudoInverse(T, VectorXd::Ones(8));
+    const MatrixXd P1 = marine::WeightedPseudoInverse(T, VectorXd::Ones(8));
     EXPECT_LE((P1 - T.transpose() * (T * T.transpose()).inverse()).cwiseAbs().maxCoeff(), 1e-12);
     EXPECT_LE((P1 - T.completeOrthogonalDecomposition().pseudoInverse()).cwiseAbs().maxCoeff(), 1e-12);
   }
@@ -188,7 +188,7 @@ TEST(PseudoInverse, GivesTheLeastWeightedThrustThatDeliversTau) {
   const Thrusters& b = BlueRov();
   const MatrixXd T = b.T;
   const VectorXd w = Vec({1, 1, 4, 4, 1, 1, 1, 1});  // the rear horizontals cost 4x
-  const MatrixXd P = allocation::WeightedPseudoInverse(T, w);
+  const MatrixXd P = marine::WeightedPseudoInverse(T, w);
   const Eigen::FullPivLU<MatrixXd> lu(T);
   const MatrixXd Z = lu.kernel();  // T Z = 0: 8 - 6 = 2 directions
   ASSERT_EQ(Z.cols(), 2);
@@ -205,7 +205,7 @@ TEST(PseudoInverse, GivesTheLeastWeightedThrustThatDeliversTau) {
       EXPECT_GT(g.dot(w.asDiagonal() * g), J);  // any other exact allocation costs more
     }
     // Weighting moves thrust off the expensive thrusters.
-    const VectorXd f1 = allocation::WeightedPseudoInverse(T, VectorXd::Ones(8)) * tau;
+    const VectorXd f1 = marine::WeightedPseudoInverse(T, VectorXd::Ones(8)) * tau;
     EXPECT_LE(f.segment(2, 2).dot(f.segment(2, 2)), f1.segment(2, 2).dot(f1.segment(2, 2)) + 1e-12);
   }
 }
@@ -213,12 +213,12 @@ TEST(PseudoInverse, GivesTheLeastWeightedThrustThatDeliversTau) {
 TEST(PseudoInverse, RefusesDependentRows) {
   const Thrusters m = FromModel("medusa", 6);
   try {
-    allocation::WeightedPseudoInverse(m.T, VectorXd::Ones(6));
+    marine::WeightedPseudoInverse(m.T, VectorXd::Ones(6));
     ADD_FAILURE() << "no error";
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("rank 5 < 6"), std::string::npos) << e.what();
   }
-  EXPECT_THROW(allocation::WeightedPseudoInverse(m.T.topRows(3), -VectorXd::Ones(6)), std::invalid_argument);
+  EXPECT_THROW(marine::WeightedPseudoInverse(m.T.topRows(3), -VectorXd::Ones(6)), std::invalid_argument);
 }
 
 // ---------------------------------------------------------------- saturation
@@ -227,26 +227,26 @@ TEST(Saturate, ClipAndScaleAtTheLimits) {
   const VectorXd lo = Vec({-2, -2, -1}), hi = Vec({4, 4, 1});
   const VectorXd inside = Vec({3, -1.5, 0.5});
   for (Saturation p : {Saturation::kClip, Saturation::kScale}) {
-    const Saturated s = allocation::Saturate(inside, lo, hi, p);
+    const Saturated s = marine::Saturate(inside, lo, hi, p);
     EXPECT_EQ(s.f, inside);
     EXPECT_EQ(s.flag.cwiseAbs().sum(), 0);
     EXPECT_EQ(s.scale, 1.0);
   }
   const VectorXd over = Vec({8, -1, -0.5});  // thruster 1 asks twice its maximum
-  const Saturated clip = allocation::Saturate(over, lo, hi, Saturation::kClip);
+  const Saturated clip = marine::Saturate(over, lo, hi, Saturation::kClip);
   EXPECT_EQ(clip.f, Vec({4, -1, -0.5}));  // the others unchanged
   EXPECT_EQ(clip.flag, Eigen::Vector3i(1, 0, 0));
-  const Saturated scale = allocation::Saturate(over, lo, hi, Saturation::kScale);
+  const Saturated scale = marine::Saturate(over, lo, hi, Saturation::kScale);
   EXPECT_EQ(scale.scale, 0.5);
   EXPECT_EQ(scale.f, Vec({4, -0.5, -0.25}));  // all halved: direction kept
   EXPECT_EQ(scale.flag, Eigen::Vector3i(1, 0, 0));
   // The tighter of two violations sets the scale, reverse limits included.
   const VectorXd both = Vec({6, -1, -4});  // 6/4 = 1.5, 4/1 = 4
-  const Saturated s2 = allocation::Saturate(both, lo, hi, Saturation::kScale);
+  const Saturated s2 = marine::Saturate(both, lo, hi, Saturation::kScale);
   EXPECT_DOUBLE_EQ(s2.scale, 0.25);
   EXPECT_EQ(s2.f[2], -1.0);
   EXPECT_EQ(s2.flag, Eigen::Vector3i(0, 0, -1));
-  const Saturated c2 = allocation::Saturate(both, lo, hi, Saturation::kClip);
+  const Saturated c2 = marine::Saturate(both, lo, hi, Saturation::kClip);
   EXPECT_EQ(c2.f, Vec({4, -1, -1}));
   EXPECT_EQ(c2.flag, Eigen::Vector3i(1, 0, -1));
 }
@@ -256,7 +256,7 @@ TEST(StaticAllocator, BlueRovIdentitiesInsideAndOutsideTheLimits) {
   const MatrixXd T = b.T;
   const VectorXd w = VectorXd::Ones(8);
   const StaticAllocator scale(T, w, b.lo, b.hi, Saturation::kScale), clip(T, w, b.lo, b.hi, Saturation::kClip);
-  const MatrixXd P = allocation::WeightedPseudoInverse(T, w);
+  const MatrixXd P = marine::WeightedPseudoInverse(T, w);
   std::mt19937 rng(9);
   std::normal_distribution<double> n01(0.0, 1.0);
   int saturated = 0;
@@ -305,7 +305,7 @@ const VectorXd kFeasibleTau = Vec({20, -10, 15, 0.5, -0.8, 1.2});
 
 TEST(StaticAllocationPlugin, TheWrenchReachingTheVehicleIsTau) {
   const Thrusters& b = BlueRov();
-  const VectorXd f_expected = allocation::WeightedPseudoInverse(b.T, VectorXd::Ones(8)) * kFeasibleTau;
+  const VectorXd f_expected = marine::WeightedPseudoInverse(b.T, VectorXd::Ones(8)) * kFeasibleTau;
   ASSERT_LT(Load(f_expected, b.lo, b.hi), 0.9);
   testing::Built w = testing::BuildWorld(
       World("20 -10 15 0.5 -0.8 1.2", R"(<plugin file="static_allocation"/>)", R"(dynamics="zero_order")"));
@@ -343,7 +343,7 @@ TEST(StaticAllocationPlugin, FirstOrderThrustersSettleOnTau) {
 TEST(StaticAllocationPlugin, ScaleKeepsTheWrenchDirectionWhenSaturated) {
   const Thrusters& b = BlueRov();
   const VectorXd tau = Vec({60, 20, 0, 0, 0, 10});
-  const VectorXd f0 = allocation::WeightedPseudoInverse(b.T, VectorXd::Ones(8)) * tau;
+  const VectorXd f0 = marine::WeightedPseudoInverse(b.T, VectorXd::Ones(8)) * tau;
   const double load = Load(f0, b.lo, b.hi);
   ASSERT_GT(load, 1.2);
   testing::Built w = testing::BuildWorld(
@@ -371,7 +371,7 @@ TEST(StaticAllocationPlugin, ScaleKeepsTheWrenchDirectionWhenSaturated) {
 TEST(StaticAllocationPlugin, ClipSaturatesEachThrusterAlone) {
   const Thrusters& b = BlueRov();
   const VectorXd tau = Vec({60, 20, 0, 0, 0, 10});
-  const VectorXd f0 = allocation::WeightedPseudoInverse(b.T, VectorXd::Ones(8)) * tau;
+  const VectorXd f0 = marine::WeightedPseudoInverse(b.T, VectorXd::Ones(8)) * tau;
   const VectorXd f_clip = f0.cwiseMax(b.lo).cwiseMin(b.hi);
   testing::Built w = testing::BuildWorld(
       World("60 20 0 0 0 10", R"(<plugin file="static_allocation" saturation="clip"/>)", R"(dynamics="zero_order")"));
@@ -388,8 +388,8 @@ TEST(StaticAllocationPlugin, ClipSaturatesEachThrusterAlone) {
 TEST(StaticAllocationPlugin, Planar3DofAllocatesXYNOnly) {
   const Thrusters& b = BlueRov();
   const VectorXd tau3 = Vec({20, 5, 1});
-  const MatrixXd T3 = allocation::SelectRows(b.T, {0, 1, 5});
-  const VectorXd f = allocation::WeightedPseudoInverse(T3, VectorXd::Ones(8)) * tau3;
+  const MatrixXd T3 = marine::SelectRows(b.T, {0, 1, 5});
+  const VectorXd f = marine::WeightedPseudoInverse(T3, VectorXd::Ones(8)) * tau3;
   testing::Built w = testing::BuildWorld(World("20 5 0 0 0 1", R"(<plugin file="static_allocation" rows="X Y N"/>)",
                                                R"(dynamics="zero_order")", 0.05, R"(mode="planar")"));
   while (w.sim->Step()) {
@@ -466,7 +466,7 @@ TEST(StaticAllocationPlugin, WeightsShiftTheLoad) {
   // times as expensive as the others; T f = tau still holds exactly.
   const Thrusters& b = BlueRov();
   const VectorXd w = Vec({1, 1, 1, 1, 4, 1, 1, 1});
-  const VectorXd f = allocation::WeightedPseudoInverse(b.T, w) * Vec({0, 0, -20, 0, 0, 0});
+  const VectorXd f = marine::WeightedPseudoInverse(b.T, w) * Vec({0, 0, -20, 0, 0, 0});
   testing::Built sim = testing::BuildWorld(World("0 0 -20 0 0 0", R"(<plugin file="static_allocation" W="1 1 1 1 4 1 1 1"/>)",
                                                  R"(dynamics="zero_order")"));
   while (sim.sim->Step()) {

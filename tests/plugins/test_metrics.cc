@@ -1,5 +1,6 @@
 // metrics plugin: the pure step/error/saturation math on synthetic signals with
 // analytic answers, and whole runs through the world fixture.
+#include <fathom/marine/channel_stats.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -9,7 +10,6 @@
 #include <string>
 #include <vector>
 
-#include "controllers/smc_common/channel_stats.h"
 #include "plugins/metrics/run_metrics.h"
 #include "tests/support/world_fixture.h"
 
@@ -136,7 +136,7 @@ TEST(MetricsMath, WrapAndSaturation) {
 
 TEST(MetricsMath, ChatterOfASquareWave) {
   // +-A, frequency f, sampled at dt over 2 s: 2 jumps of 2A per period = 4 A f.
-  fathom::smc::ChannelStats c;
+  fathom::marine::ChannelStats c;
   const double A = 2.0, f = 5.0, dt = 1e-3;
   const int half = 100;  // samples per half period
   for (int k = 0; k <= 2000; ++k) c.Add(k * dt, 0, 0, (k / half) % 2 == 0 ? A : -A);

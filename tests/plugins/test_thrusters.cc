@@ -1,6 +1,6 @@
 // Tests of plugins/thrusters: the pure model (thruster_model.h) against analytic
 // results, then the plugin in a world with the BlueROV2 Heavy URDF.
-#include "plugins/thrusters/thruster_model.h"
+#include <fathom/marine/thruster_model.h>
 
 #include <fathom/signals.h>
 #include <gtest/gtest.h>
@@ -18,11 +18,11 @@
 namespace fathom {
 namespace {
 
-using thrusters::Command;
-using thrusters::Dynamics;
-using thrusters::Thruster;
-using thrusters::ThrusterBank;
-using thrusters::ThrustCurve;
+using marine::Command;
+using marine::Dynamics;
+using marine::Thruster;
+using marine::ThrusterBank;
+using marine::ThrustCurve;
 
 // BlueROV2 Heavy T200 (VEHICLES.md): F = 2.8126e-6 n^2 forward, -2.4304e-6 n^2 reverse, 3200 RPM.
 constexpr double kForward = 2.8126e-6;
@@ -126,9 +126,9 @@ TEST(ThrusterModel, YoergerExactSolutionMatchesRk4OnEveryBranch) {
                        Case{-100, -3000}, Case{-2500, 700}}) {
     const double T = 0.8;
     const double ref = YoergerRk4(c.n0, c.s, alpha, T);
-    const double one = thrusters::YoergerStep(c.n0, c.s, alpha, T);
+    const double one = marine::YoergerStep(c.n0, c.s, alpha, T);
     double many = c.n0;
-    for (int k = 0; k < 800; ++k) many = thrusters::YoergerStep(many, c.s, alpha, T / 800);
+    for (int k = 0; k < 800; ++k) many = marine::YoergerStep(many, c.s, alpha, T / 800);
     EXPECT_NEAR(one, ref, 1e-8 * 3000) << c.n0 << " -> " << c.s;
     EXPECT_NEAR(many, ref, 1e-8 * 3000) << c.n0 << " -> " << c.s;
     if (c.n0 == c.s) {
@@ -140,8 +140,8 @@ TEST(ThrusterModel, YoergerExactSolutionMatchesRk4OnEveryBranch) {
   // Quadratic rotor drag: faster at high speed. From rest to 90 % takes
   // atanh(0.9) / (alpha a): 4x shorter for a 4x larger set-point.
   const double t90_1000 = std::atanh(0.9) / (alpha * 1000), t90_4000 = std::atanh(0.9) / (alpha * 4000);
-  EXPECT_NEAR(thrusters::YoergerStep(0, 1000, alpha, t90_1000), 900, 1e-9);
-  EXPECT_NEAR(thrusters::YoergerStep(0, 4000, alpha, t90_4000), 3600, 1e-9);
+  EXPECT_NEAR(marine::YoergerStep(0, 1000, alpha, t90_1000), 900, 1e-9);
+  EXPECT_NEAR(marine::YoergerStep(0, 4000, alpha, t90_4000), 3600, 1e-9);
 }
 
 // ------------------------------------------------------------ limits
@@ -279,10 +279,10 @@ TEST(ThrusterModel, ParsesT200StyleTables) {
       "1525, 0, 0.0, 0\n"
       "1700, 1600, 5.0, 1.2\n"
       "1900, 3200, 21.0, 5.0\n";
-  const thrusters::ThrustTable table = thrusters::ParseThrustTable(csv);
+  const marine::ThrustTable table = marine::ParseThrustTable(csv);
   ASSERT_EQ(table.thrust.size(), 6u);
   EXPECT_DOUBLE_EQ(table.thrust[5], 5.0 * 9.80665);
-  const thrusters::TableModel m = thrusters::MakeTableModel(table, 1500);
+  const marine::TableModel m = marine::MakeTableModel(table, 1500);
   ASSERT_TRUE(m.rotor_is_rpm);
   EXPECT_DOUBLE_EQ(m.curve.Thrust(2400), 3.1 * 9.80665);
   EXPECT_DOUBLE_EQ(m.curve.Thrust(-800), -0.5 * 9.80665);
@@ -297,14 +297,14 @@ TEST(ThrusterModel, ParsesT200StyleTables) {
   EXPECT_DOUBLE_EQ(t.SetPoint(Command::kPwm, 1200), -2400.0);
 
   // pwm only: the rotor variable is pwm - neutral.
-  const thrusters::TableModel p =
-      thrusters::MakeTableModel(thrusters::ParseThrustTable("pwm,thrust\n1100,-40\n1500,0\n1900,50\n"), 1500);
+  const marine::TableModel p =
+      marine::MakeTableModel(marine::ParseThrustTable("pwm,thrust\n1100,-40\n1500,0\n1900,50\n"), 1500);
   EXPECT_FALSE(p.rotor_is_rpm);
   EXPECT_DOUBLE_EQ(p.curve.Thrust(200), 25.0);
   EXPECT_EQ(p.curve.rotor_min(), -400);
 
   const auto bad = [](const std::string& text) {
-    return Catch([&] { thrusters::MakeTableModel(thrusters::ParseThrustTable(text), 1500); });
+    return Catch([&] { marine::MakeTableModel(marine::ParseThrustTable(text), 1500); });
   };
   EXPECT_NE(bad("rpm,current\n0,1\n1,2\n").find("thrust"), std::string::npos);
   EXPECT_NE(bad("rpm,thrust\n0,0\n1000,x\n").find("line 3"), std::string::npos);
@@ -329,21 +329,21 @@ TEST(ThrusterModel, WrenchIsTheConfigurationMatrixTimesThrust) {
   a.direction = Eigen::Vector3d(0, 1, 0);  // yaw +1 per N
   b.position = Eigen::Vector3d(0, 0, 1);
   b.direction = Eigen::Vector3d(1, 0, 0);  // below CO pushing forward: pitch +1 per N
-  const thrusters::ConfigurationMatrix T = thrusters::MakeConfigurationMatrix({a, b});
-  thrusters::Vector6d ca, cb;
+  const marine::ConfigurationMatrix T = marine::MakeConfigurationMatrix({a, b});
+  marine::Vector6d ca, cb;
   ca << 0, 1, 0, 0, 0, 1;
   cb << 1, 0, 0, 0, 1, 0;
   EXPECT_EQ(T.col(0), ca);
   EXPECT_EQ(T.col(1), cb);
-  const thrusters::Vector6d w = thrusters::BodyWrench(T, Eigen::Vector2d(2, 3));
-  thrusters::Vector6d expected;
+  const marine::Vector6d w = marine::BodyWrench(T, Eigen::Vector2d(2, 3));
+  marine::Vector6d expected;
   expected << 3, 2, 0, 0, 3, 2;
   EXPECT_EQ(w, expected);
 
   // Through a bank: the wrench of the acting thrusts.
   ThrusterBank bank({a, b}, Command::kThrust, 0.0);
   const double cmd[2] = {2.0, 3.0};
-  const thrusters::Vector6d wb = bank.Step(0, kDt, cmd);
+  const marine::Vector6d wb = bank.Step(0, kDt, cmd);
   EXPECT_NEAR((wb - expected).norm(), 0.0, 1e-12);
 }
 
@@ -403,7 +403,7 @@ TEST(ThrustersPlugin, BlueRovConfigurationMatrixFromTheUrdf) {
     th[i].position = Eigen::Vector3d(g[6 * i], g[6 * i + 1], g[6 * i + 2]);
     th[i].direction = Eigen::Vector3d(g[6 * i + 3], g[6 * i + 4], g[6 * i + 5]);
   }
-  const thrusters::ConfigurationMatrix T = thrusters::MakeConfigurationMatrix(th);
+  const marine::ConfigurationMatrix T = marine::MakeConfigurationMatrix(th);
   // Yaw row of T1..T4: N_i = x_i d_y - y_i d_x, arms 0.1355 + 0.1 and 0.1475 + 0.1 at 45 deg.
   const double c = 1.0 / std::sqrt(2.0);
   const double exact[4] = {-0.2355 * c, 0.2355 * c, 0.2475 * c, -0.2475 * c};

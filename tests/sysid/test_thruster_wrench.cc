@@ -31,7 +31,7 @@ constexpr double kMaxRpm = 3200.0;
 
 std::string BlueRov() { return testing::ModelPath("bluerov2_heavy"); }
 
-// One ThrusterWrench for the file: configuring the plugin loads the model.
+// One ThrusterWrench for the file: FromModel loads and reads the URDF.
 const ThrusterWrench& Rov() {
   static const ThrusterWrench w = ThrusterWrench::FromModel(BlueRov());
   return w;
@@ -75,7 +75,7 @@ Vector6 HandColumn(int i) {
 }
 
 // Steady thrust of the URDF's curve, the plugin's formula
-// (plugins/thrusters/thruster_model.h, ThrustCurve::Thrust).
+// (<fathom/marine/thruster_model.h>, ThrustCurve::Thrust).
 double Curve(double rpm) { return (rpm >= 0.0 ? kForward : kReverse) * rpm * rpm; }
 
 std::vector<double> One(int i, double value) {

@@ -5,6 +5,7 @@
 #include "support/expect_error.h"
 #include "sysid/urdf_writeback.h"
 
+#include <fathom/marine/gazebo_block.h>
 #include <gtest/gtest.h>
 #include <tinyxml2.h>
 #include <unistd.h>
@@ -19,7 +20,6 @@
 #include <string>
 #include <vector>
 
-#include "plugins/common/gazebo_block.h"
 #include "sim/error.h"
 #include "sim/vehicle_model.h"
 
@@ -118,8 +118,8 @@ std::vector<std::pair<std::string, std::string>> Children(const tinyxml2::XMLEle
 
 // The named coefficients fathom's hydrodynamics plugin reads from a model.
 std::map<std::string, std::string> PluginView(const VehicleModel& vm) {
-  const auto plugins = plugins::ParseGazeboPlugins(vm.gazebo_blocks);
-  const plugins::GazeboPlugin* p = plugins::FindGazeboPlugin(plugins, kBlockNames);
+  const auto plugins = marine::ParseGazeboPlugins(vm.gazebo_blocks);
+  const marine::GazeboPlugin* p = marine::FindGazeboPlugin(plugins, kBlockNames);
   std::map<std::string, std::string> out;
   if (p)
     for (const auto& e : p->elements) out[e.name] = e.text;

@@ -28,8 +28,8 @@
 //          direction of the wrench (the thesis stack's policy: DSOR's static
 //          allocator with normalize on).
 // Inside the limits both return f unchanged, so T_S f = tau_S exactly.
-#ifndef FATHOM_CONTROLLERS_ALLOCATION_COMMON_PSEUDO_INVERSE_H_
-#define FATHOM_CONTROLLERS_ALLOCATION_COMMON_PSEUDO_INVERSE_H_
+#ifndef FATHOM_MARINE_PSEUDO_INVERSE_H_
+#define FATHOM_MARINE_PSEUDO_INVERSE_H_
 
 #include <Eigen/Dense>
 
@@ -38,9 +38,9 @@
 #include <stdexcept>
 #include <string>
 
-#include "configuration_matrix.h"
+#include <fathom/marine/configuration_matrix.h>
 
-namespace fathom::allocation {
+namespace fathom::marine {
 
 enum class Saturation { kClip, kScale };
 
@@ -126,6 +126,6 @@ class StaticAllocator {
   Saturation policy_ = Saturation::kScale;
 };
 
-}  // namespace fathom::allocation
+}  // namespace fathom::marine
 
-#endif  // FATHOM_CONTROLLERS_ALLOCATION_COMMON_PSEUDO_INVERSE_H_
+#endif  // FATHOM_MARINE_PSEUDO_INVERSE_H_

@@ -44,8 +44,8 @@
 // equality), so its optimality can be checked against the KKT conditions:
 //   2Wf + T_S'nu - lambda_lo + lambda_hi - mu_lo + mu_hi = 0,  beta = sum(mu_lo + mu_hi),
 //   lambda, mu >= 0, each zero unless its constraint is active.
-#ifndef FATHOM_CONTROLLERS_ALLOCATION_COMMON_QP_ALLOCATOR_H_
-#define FATHOM_CONTROLLERS_ALLOCATION_COMMON_QP_ALLOCATOR_H_
+#ifndef FATHOM_MARINE_QP_ALLOCATOR_H_
+#define FATHOM_MARINE_QP_ALLOCATOR_H_
 
 #include <Eigen/Dense>
 
@@ -55,9 +55,9 @@
 #include <stdexcept>
 #include <string>
 
-#include "box_qp.h"
+#include <fathom/marine/box_qp.h>
 
-namespace fathom::allocation {
+namespace fathom::marine {
 
 struct QpSolution {
   Eigen::VectorXd f;          // thrusts (N)
@@ -400,6 +400,6 @@ class QpAllocator {
   QpSolution sol_;
 };
 
-}  // namespace fathom::allocation
+}  // namespace fathom::marine
 
-#endif  // FATHOM_CONTROLLERS_ALLOCATION_COMMON_QP_ALLOCATOR_H_
+#endif  // FATHOM_MARINE_QP_ALLOCATOR_H_

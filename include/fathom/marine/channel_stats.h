@@ -8,13 +8,13 @@
 // of run, in N/s (N m/s): a smooth response adds about |tau_end - tau_start|
 // over the whole run, a control that switches by +-A every update adds
 // 2 A per update. 0 with fewer than two updates.
-#ifndef FATHOM_CONTROLLERS_SMC_COMMON_CHANNEL_STATS_H_
-#define FATHOM_CONTROLLERS_SMC_COMMON_CHANNEL_STATS_H_
+#ifndef FATHOM_MARINE_CHANNEL_STATS_H_
+#define FATHOM_MARINE_CHANNEL_STATS_H_
 
 #include <algorithm>
 #include <cmath>
 
-namespace fathom::smc {
+namespace fathom::marine {
 
 class ChannelStats {
  public:
@@ -49,6 +49,6 @@ class ChannelStats {
   double sum_sq_ = 0, max_err_ = 0, max_s_ = 0, variation_ = 0;
 };
 
-}  // namespace fathom::smc
+}  // namespace fathom::marine
 
-#endif  // FATHOM_CONTROLLERS_SMC_COMMON_CHANNEL_STATS_H_
+#endif  // FATHOM_MARINE_CHANNEL_STATS_H_

@@ -1,9 +1,11 @@
-// thrusters — an actuator-kind plugin: one instance per vehicle turns the
-// per-thruster commands on the bus into rotor speeds, thrusts and the body
-// wrench they put on the vehicle. Frames: body FRD at the body origin; SI.
+// The thruster model (marine-model layer): per-thruster commands -> rotor
+// speeds -> thrusts -> the body wrench they put on the vehicle. The thrusters
+// plugin steps it (plugins/thrusters/thrusters.cc), `fathom identify` and
+// `fathom vehicle` evaluate it; thruster_config.h reads it from a URDF.
+// Frames: body FRD at the body origin; SI.
 //
 // Chain, per thruster i, each actuate step at time t with step dt:
-//   c_i(t)    command from bus "thruster_cmd" (written by an allocator or a test)
+//   c_i(t)    command (the plugin: bus "thruster_cmd", written by an allocator)
 //   delay     c_i is used as it was at t - delay (zero-order hold between the
 //             allocator's samples; before any sample: 0). A delay that is not a
 //             whole number of steps acts as the next whole number of steps.
@@ -47,51 +49,14 @@
 //                                                          is negative, as in the URDF)
 //               table       piecewise linear in the table's rpm column, thrust
 //                           non-decreasing in rpm (a flat dead band is fine)
-//   wrench    tau = sum_i f_i [d_i ; r_i x d_i] = T f, added to bus "wrench"
-//             (X Y Z K M N at the body origin), with r_i the thruster position and
-//             d_i the unit direction of the force of a positive thrust, body FRD.
+//   wrench    tau = sum_i f_i [d_i ; r_i x d_i] = T f (X Y Z K M N at the body
+//             origin; the plugin adds it to bus "wrench"), with r_i the thruster
+//             position and d_i the unit direction of the force of a positive
+//             thrust, body FRD.
 //             T (6 x n) is the thruster configuration matrix.
 //
-// Configuration: the URDF's block (numbers are defaults for every thruster,
-// thrusters numbered 1..n in block order; position and direction come from each
-// joint: its child link's origin and the joint axis):
-//   <gazebo>
-//     <plugin filename="fathom-thrusters" name="fathom::Thrusters">
-//       <thruster joint="thruster1_joint"/>  ...
-//       <max_rpm>3200</max_rpm>
-//       <forward_coefficient>2.8126e-6</forward_coefficient>
-//       <reverse_coefficient>-2.4304e-6</reverse_coefficient>
-//       <time_constant>0.2</time_constant>
-//     </plugin>
-//   </gazebo>
-// Without that block, gz-sim Thruster blocks (gz-sim-thruster-system) are read
-// instead, one thruster per block in block order: F = Ct rho D^4 w|w| (w in rad/s)
-// gives forward_coefficient = |Ct| rho D^4 (2 pi/60)^2 = -reverse_coefficient, and
-// min/max_thrust_cmd (default -1000/1000 N, as gz-sim) give min/max_rpm; dynamics
-// default to zero_order. Every parameter below may also be given on the world
-// file's <plugin file="thrusters"> and then overrides the URDF for all thrusters.
-//
-//   parameter            default                unit        meaning
-//   thruster.joint       URDF block             -           <thruster joint=".."/> list replacing the URDF's
-//   command              rpm                    -           rpm | percent | thrust | pwm
-//   dynamics             first_order if a       -           zero_order (or zero) | first_order | yoerger
-//                        time_constant is set,
-//                        yoerger if alpha is,
-//                        else zero_order
-//   time_constant        -                      s           first_order time constant (> 0)
-//   alpha                -                      1/(RPM s)   yoerger coefficient (> 0)
-//   max_rpm              -                      RPM         saturation +-max_rpm (required for a quadratic
-//                                                           curve; a table's rpm range otherwise)
-//   forward_coefficient  -                      N/RPM^2     quadratic curve, n >= 0 (> 0)
-//   reverse_coefficient  -                      N/RPM^2     quadratic curve, n < 0 (< 0)
-//   table                -                      -           CSV thrust table (replaces the coefficients);
-//                                                           relative to the file that names it
-//   pwm_neutral          1500                   us          pwm-only tables: the rest pulse width
-//   dead_zone            0                      RPM         |n_c| < dead_zone -> 0
-//   delay                0                      s           transport delay of the command
-//
-// Table file: a header row naming the columns, then one row per point, comma
-// separated, '#' starts a comment line. Columns (case-insensitive): rpm, pwm (us),
+// Table file (ParseThrustTable, MakeTableModel): a header row naming the
+// columns, then one row per point, comma separated, '#' starts a comment line. Columns (case-insensitive): rpm, pwm (us),
 // thrust (N) or thrust_kgf (kgf, x 9.80665); others (current, power ...) are
 // ignored. rpm is signed (negative in reverse), rows in increasing rpm (or pwm).
 // With rpm and pwm (Blue Robotics' T200 data has both) the rotor is in RPM and
@@ -99,26 +64,8 @@
 // the rotor variable is the pulse width offset pwm - pwm_neutral in us (logged as
 // rpm_i; dead_zone then is in us too) and its range is the table's. A table's
 // thrust at rest (rotor 0) must be 0.
-//
-// Bus signals (n = number of thrusters):
-//   "thruster_cmd"       n   in   commands, units per `command`
-//   "wrench"             6   out  adds T f each step (the host zeroes it before the actuate phase)
-//   "thruster_geometry"  6n  out  at configure: per thruster x y z dx dy dz (body FRD, m and unit)
-//   "thruster_limits"    2n  out  at configure: per thruster min and max steady thrust (N), from the
-//                                 curve at min_rpm and max_rpm
-//   "thruster_rpm"       n   out  rotor speed acting this step
-//   "thruster_thrust"    n   out  thrust acting this step (N)
-// Log columns rpm_1..rpm_n (RPM) and thrust_1..thrust_n (N) read the last two
-// (the host writes a log row before the actuate phase, so a row shows the
-// values that acted during the previous step).
-// The plugin must run at the physics rate (no rate= attribute).
-//
-// Example (the BlueROV2 Heavy, allocator working in newtons, 20 ms ESC delay):
-//   <vehicle name="rov" model="../models/bluerov2_heavy/bluerov2_heavy.urdf">
-//     <plugin file="thrusters" command="thrust" delay="0.02" dead_zone="50"/>
-//   </vehicle>
-#ifndef FATHOM_PLUGINS_THRUSTERS_THRUSTER_MODEL_H_
-#define FATHOM_PLUGINS_THRUSTERS_THRUSTER_MODEL_H_
+#ifndef FATHOM_MARINE_THRUSTER_MODEL_H_
+#define FATHOM_MARINE_THRUSTER_MODEL_H_
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -134,7 +81,7 @@
 #include <utility>
 #include <vector>
 
-namespace fathom::thrusters {
+namespace fathom::marine {
 
 using Vector6d = Eigen::Matrix<double, 6, 1>;
 using ConfigurationMatrix = Eigen::Matrix<double, 6, Eigen::Dynamic>;
@@ -337,6 +284,9 @@ struct Thruster {
     }
     return s;
   }
+  // Steady thrust (N) for command c: the rotor settled at its set-point (any
+  // dynamics settle there; no delay).
+  double SteadyThrust(Command mode, double c) const { return curve.Thrust(SetPoint(mode, c)); }
   // Steady thrust range (N) over the saturation range.
   double min_thrust() const { return curve.Thrust(rotor_min); }
   double max_thrust() const { return curve.Thrust(rotor_max); }
@@ -412,6 +362,16 @@ class ThrusterBank {
 
   const std::vector<double>& rpm() const { return rpm_; }
   const Eigen::VectorXd& thrust() const { return thrust_; }
+
+  // Steady state, no history: the thrust (N) of each thruster for commands
+  // cmd[0..n-1] (Thruster::SteadyThrust); T times it is the body wrench. What
+  // Step gives with zero-order rotors and no delay. Does not touch the bank's
+  // state (safe to call concurrently). The commands must be finite.
+  Eigen::VectorXd SteadyThrusts(const double* cmd) const {
+    Eigen::VectorXd f(size());
+    for (int i = 0; i < size(); ++i) f[i] = thrusters_[static_cast<size_t>(i)].SteadyThrust(command_, cmd[i]);
+    return f;
+  }
 
  private:
   std::vector<Thruster> thrusters_;
@@ -558,6 +518,6 @@ inline TableModel MakeTableModel(const ThrustTable& t, double pwm_neutral) {
   return m;
 }
 
-}  // namespace fathom::thrusters
+}  // namespace fathom::marine
 
-#endif  // FATHOM_PLUGINS_THRUSTERS_THRUSTER_MODEL_H_
+#endif  // FATHOM_MARINE_THRUSTER_MODEL_H_

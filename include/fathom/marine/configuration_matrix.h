@@ -27,10 +27,11 @@
 //   Y    Y y v sway                     M    M pitch q
 //   Z    Z z w heave depth              N    N yaw r heading
 //   all six: "all"
-#ifndef FATHOM_CONTROLLERS_ALLOCATION_COMMON_CONFIGURATION_MATRIX_H_
-#define FATHOM_CONTROLLERS_ALLOCATION_COMMON_CONFIGURATION_MATRIX_H_
+#ifndef FATHOM_MARINE_CONFIGURATION_MATRIX_H_
+#define FATHOM_MARINE_CONFIGURATION_MATRIX_H_
 
 #include <Eigen/Dense>
+#include <fathom/marine/names.h>
 
 #include <algorithm>
 #include <array>
@@ -40,15 +41,12 @@
 #include <string>
 #include <vector>
 
-namespace fathom::allocation {
+namespace fathom::marine {
 
 using Matrix6Xd = Eigen::Matrix<double, 6, Eigen::Dynamic>;
 
-// Row names, X Y Z K M N.
-inline const std::array<const char*, 6>& RowNames() {
-  static const std::array<const char*, 6> kNames = {"X", "Y", "Z", "K", "M", "N"};
-  return kNames;
-}
+// Row names, X Y Z K M N (the wrench names of <fathom/marine/names.h>).
+inline const std::array<const char*, 6>& RowNames() { return kWrenchNames; }
 
 // T from "thruster_geometry" (6n doubles). Directions are normalised; a zero
 // direction throws std::invalid_argument.
@@ -134,6 +132,6 @@ inline std::vector<int> IndependentRows(const Matrix6Xd& T, const std::vector<in
   return kept;
 }
 
-}  // namespace fathom::allocation
+}  // namespace fathom::marine
 
-#endif  // FATHOM_CONTROLLERS_ALLOCATION_COMMON_CONFIGURATION_MATRIX_H_
+#endif  // FATHOM_MARINE_CONFIGURATION_MATRIX_H_

@@ -22,8 +22,8 @@
 // free one (Hx + g)_i = 0: the KKT conditions Hx + g - lambda_lo + lambda_hi = 0.
 //
 // No memory is allocated while solving (workspace sized at construction).
-#ifndef FATHOM_CONTROLLERS_ALLOCATION_COMMON_BOX_QP_H_
-#define FATHOM_CONTROLLERS_ALLOCATION_COMMON_BOX_QP_H_
+#ifndef FATHOM_MARINE_BOX_QP_H_
+#define FATHOM_MARINE_BOX_QP_H_
 
 #include <Eigen/Dense>
 
@@ -31,7 +31,7 @@
 #include <cmath>
 #include <stdexcept>
 
-namespace fathom::allocation {
+namespace fathom::marine {
 
 class BoxQp {
  public:
@@ -180,6 +180,6 @@ class BoxQp {
   double h_norm_ = 0.0;
 };
 
-}  // namespace fathom::allocation
+}  // namespace fathom::marine
 
-#endif  // FATHOM_CONTROLLERS_ALLOCATION_COMMON_BOX_QP_H_
+#endif  // FATHOM_MARINE_BOX_QP_H_
