@@ -56,26 +56,29 @@ class ScriptedWrench {
   }
 
   void Configure(const Params& params, fathom::Host& host) {
-    host_seed_ = host.seed();
+    host_seed_ = bits_seed_ = host.seed();
     world_dir_ = std::filesystem::path(host.world().world_path).parent_path().string();
     for (const std::string& kind : kKinds)
       for (const Params& g : params.Groups(kind)) Add(kind, g);
   }
 
-  // The output is a function of t alone: no running state.
+  // The output is a function of t and of the PRBS sequences. Those without a
+  // seed= of their own come from the host seed, so that seed is the running
+  // state: a state loaded into an instance configured with another seed (a
+  // checkpoint restored into another run) brings the sequences' seed along.
   template <class S>
-  void State(S&) {}
+  void State(S& s) {
+    s(host_seed_);
+  }
 
-  // A PRBS segment without a seed= of its own starts its LFSR from the host
-  // seed: rebuild those bit sequences from the new seed, as Configure would.
+  // Rebuild the host-seeded PRBS sequences from the new seed, as Configure would.
   void Reset(uint64_t seed) {
-    if (seed == host_seed_) return;  // the sequences already belong to this seed
     host_seed_ = seed;
-    for (const SeededPrbs& p : seeded_prbs_)
-      schedule_.segment(p.segment).bits = fathom::scripted::PrbsSequence(p.order, PrbsStart(p.count));
+    RebuildSeededPrbs();
   }
 
   void Step(const fathom::StepInfo& info) {
+    RebuildSeededPrbs();  // only after a load_state from another seed
     const Vec6 w = schedule_.Evaluate(info.t);
     for (int i = 0; i < 6; ++i) info.wrench_out[i] = w[i];
   }
@@ -170,6 +173,14 @@ class ScriptedWrench {
   // LFSR start state of the count-th (1-based) PRBS segment seeded from the host.
   uint64_t PrbsStart(int count) const { return (host_seed_ >> 7) + 977 * count; }
 
+  // The host-seeded sequences for host_seed_, unless they are already.
+  void RebuildSeededPrbs() {
+    if (bits_seed_ == host_seed_) return;
+    for (const SeededPrbs& p : seeded_prbs_)
+      schedule_.segment(p.segment).bits = fathom::scripted::PrbsSequence(p.order, PrbsStart(p.count));
+    bits_seed_ = host_seed_;
+  }
+
   void LoadTable(const Params& g, Segment* s) const {
     std::filesystem::path p = g.String("file");
     if (p.is_relative()) p = std::filesystem::path(world_dir_) / p;
@@ -221,7 +232,8 @@ class ScriptedWrench {
   };
 
   fathom::scripted::Schedule schedule_;
-  uint64_t host_seed_ = 0;
+  uint64_t host_seed_ = 0;  // the seed of the host-seeded PRBS sequences (running state)
+  uint64_t bits_seed_ = 0;  // the seed they were built from
   int prbs_count_ = 0;
   std::vector<SeededPrbs> seeded_prbs_;
   std::string world_dir_;

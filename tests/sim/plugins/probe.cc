@@ -34,10 +34,11 @@ class Probe {
     seed_ = static_cast<double>(host.seed() % 1000000);
     period_ = host.period();
   }
-  // The step count; seed_mod follows the seed a reset gives.
+  // The step count, and the seed it reports (a reset gives a new one; a state
+  // loaded into an instance configured with another seed brings its own).
   template <class S>
   void State(S& s) {
-    s(count_);
+    s(count_, seed_);
   }
   void Reset(uint64_t seed) { seed_ = static_cast<double>(seed % 1000000); }
   void Step(const fathom::StepInfo& info) {
