@@ -12,6 +12,18 @@ using fathom::restoring::BodyShape;
 
 Eigen::Vector3d FluToFrd(const Eigen::Vector3d& v) { return {v.x(), -v.y(), -v.z()}; }
 
+// A mesh's triangles (three vertex indices each) once the host gives them as
+// ShapeInfo::indices; until then none, and the mesh counts as the convex hull
+// of its vertices.
+template <class Shape>
+auto MeshTriangles(const Shape& s, int) -> decltype(std::vector<int>(s.indices.begin(), s.indices.end())) {
+  return std::vector<int>(s.indices.begin(), s.indices.end());
+}
+template <class Shape>
+std::vector<int> MeshTriangles(const Shape&, long) {
+  return {};
+}
+
 class Restoring {
  public:
   static std::vector<fathom::ParamSpec> Parameters() {
@@ -68,28 +80,31 @@ class Restoring {
     for (const fathom::ShapeInfo& s : host.Collisions()) {
       const Eigen::Matrix3d R = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(s.R);
       const Eigen::Vector3d t(s.xyz);
-      BodyShape b;
+      namespace r = fathom::restoring;
       if (s.type == FATHOM_SHAPE_SPHERE) {
-        b.type = BodyShape::Type::kSphere;
-        b.center = t;
-        b.radius = s.size[0];
+        model_.AddShape(r::SphereShape(t, s.size[0]));
       } else if (s.type == FATHOM_SHAPE_BOX) {
-        b.poly = fathom::restoring::Transformed(fathom::restoring::MakeBox(Eigen::Vector3d(s.size)), R, t);
+        model_.AddShape(r::BoxShape(Eigen::Vector3d(s.size), R, t));
       } else if (s.type == FATHOM_SHAPE_CYLINDER) {
-        b.poly = fathom::restoring::Transformed(fathom::restoring::MakePrism(s.size[0], s.size[1]), R, t);
+        model_.AddShape(r::CylinderShape(s.size[0], s.size[1], R, t));
       } else {
-        // A mesh counts as its bounding box in its own frame.
-        Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e300), hi = -lo;
-        for (size_t i = 0; i + 2 < s.vertices.size(); i += 3) {
-          const Eigen::Vector3d q(s.vertices[i], s.vertices[i + 1], s.vertices[i + 2]);
-          lo = lo.cwiseMin(q);
-          hi = hi.cwiseMax(q);
+        std::vector<Eigen::Vector3d> q;
+        for (size_t i = 0; i + 2 < s.vertices.size(); i += 3)
+          q.emplace_back(s.vertices[i], s.vertices[i + 1], s.vertices[i + 2]);
+        const std::vector<int> triangles = MeshTriangles(s, 0);
+        BodyShape b;
+        const r::MeshFit fit = r::MeshShape(q, triangles, R, t, &b);
+        if (fit == r::MeshFit::kNone) {
+          host.Warn("a mesh collision shape with " + std::to_string(q.size()) +
+                    " vertices encloses no volume (flat): it adds no buoyancy at the surface");
+          continue;
         }
-        if (s.vertices.empty()) continue;
-        host.Warn("a mesh collision shape counts as its bounding box for partial submersion");
-        b.poly = fathom::restoring::Transformed(fathom::restoring::MakeBox(hi - lo), R, t + R * (0.5 * (lo + hi)));
+        if (fit == r::MeshFit::kConvexHull)
+          host.Warn(std::string("a mesh collision shape counts as the convex hull of its vertices for partial "
+                                "submersion (exact for a convex mesh") +
+                    (triangles.empty() ? ")" : "; its triangles do not close a surface)"));
+        model_.AddShape(std::move(b));
       }
-      model_.AddShape(std::move(b));
     }
     state_ = host.Signal(FATHOM_SIG_STATE, FATHOM_STATE_SIZE);
     wrench_ = host.Signal(FATHOM_SIG_WRENCH, 6);

@@ -1,26 +1,29 @@
 // Submerged volume and centre of buoyancy of collision shapes cut by the water
-// surface (the plane z = z_s in NED; water is z > z_s). Pure Eigen.
+// surface (the plane z = z_s in a frame whose z points down; water is z > z_s).
+// Pure Eigen.
 //
-// Boxes are exact. Cylinders are prisms of kPrismSides sides whose radius is
-// chosen so the cross-section area equals the circle's (full volume exact,
-// partial volume within a fraction of a percent). Spheres are exact caps.
-// Volume and centroid of a clipped convex polyhedron come from the divergence
-// theorem with the reference point on the cutting plane, so the cap face adds
-// nothing and need not be built: each clipped face polygon, fan-triangulated,
-// gives tetrahedra (O, a, b, c) of signed volume a'(b x c)/6 relative to O.
+// Polyhedra (boxes, and meshes: their convex hull, or a closed triangle mesh)
+// are exact: volume and first moment by the divergence theorem, summing the
+// signed tetrahedra (O, a, b, c) = a'(b x c)/6 of each fan-triangulated face
+// relative to a reference point O near the body:
+//   - wholly below the plane: the whole polyhedron, O = mean of its vertices;
+//   - cut by the plane: each face clipped to z >= z_s (Sutherland-Hodgman),
+//     O on the plane at the mean of the cut points, so the cap face (which lies
+//     in the plane) adds nothing and need not be built. This holds for any
+//     closed surface, convex or not.
+// Spheres are exact caps. Cylinders: cylinder_volume.h.
 #ifndef FATHOM_PLUGINS_RESTORING_SUBMERGED_VOLUME_H_
 #define FATHOM_PLUGINS_RESTORING_SUBMERGED_VOLUME_H_
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
 namespace fathom::restoring {
 
-constexpr int kPrismSides = 32;
-
-// A convex polyhedron: vertices and faces (vertex indices, counter-clockwise
-// seen from outside).
+// A closed polyhedron: vertices and planar faces (vertex indices,
+// counter-clockwise seen from outside). Convex, or a closed triangle mesh.
 struct Polyhedron {
   std::vector<Eigen::Vector3d> vertices;
   std::vector<std::vector<int>> faces;
@@ -40,69 +43,31 @@ inline Polyhedron MakeBox(const Eigen::Vector3d& size) {
   return p;
 }
 
-// Axis along the shape's z, centred at its origin.
-inline Polyhedron MakePrism(double radius, double length, int sides = kPrismSides) {
-  Polyhedron p;
-  const double n = sides;
-  // Same cross-section area as the circle: (n/2) R^2 sin(2 pi / n) = pi r^2.
-  const double R = radius * std::sqrt(M_PI / (0.5 * n * std::sin(2.0 * M_PI / n)));
-  for (int z = 0; z < 2; ++z)
-    for (int i = 0; i < sides; ++i) {
-      const double a = 2.0 * M_PI * i / n;
-      p.vertices.emplace_back(R * std::cos(a), R * std::sin(a), z ? 0.5 * length : -0.5 * length);
-    }
-  std::vector<int> bottom, top;
-  for (int i = 0; i < sides; ++i) {
-    bottom.push_back(sides - 1 - i);
-    top.push_back(sides + i);
-    const int j = (i + 1) % sides;
-    p.faces.push_back({i, j, sides + j, sides + i});
-  }
-  p.faces.push_back(bottom);
-  p.faces.push_back(top);
-  return p;
-}
-
 inline Polyhedron Transformed(const Polyhedron& p, const Eigen::Matrix3d& R, const Eigen::Vector3d& t) {
   Polyhedron q = p;
   for (Eigen::Vector3d& v : q.vertices) v = R * v + t;
   return q;
 }
 
-// The part of `p` (already in NED) with z >= z_s.
-inline VolumeCentroid SubmergedPart(const Polyhedron& p, double z_s) {
-  VolumeCentroid out;
-  // Reference point on the plane, near the body, for good conditioning.
-  Eigen::Vector3d o = Eigen::Vector3d::Zero();
-  for (const Eigen::Vector3d& v : p.vertices) o += v;
-  o /= static_cast<double>(p.vertices.size());
-  o.z() = z_s;
+// Volume and centroid of the closed surface made of `polygons` (each planar,
+// counter-clockwise seen from outside, given as [begin, end) ranges of `pts`),
+// by the divergence theorem relative to `o`.
+inline VolumeCentroid SurfaceVolume(const std::vector<Eigen::Vector3d>& pts, const std::vector<size_t>& starts,
+                                    const Eigen::Vector3d& o) {
   double vol = 0.0;
   Eigen::Vector3d moment = Eigen::Vector3d::Zero();
-  std::vector<Eigen::Vector3d> poly;
-  for (const std::vector<int>& f : p.faces) {
-    // Sutherland-Hodgman against z >= z_s (keeps orientation).
-    poly.clear();
-    const size_t n = f.size();
-    for (size_t i = 0; i < n; ++i) {
-      const Eigen::Vector3d& a = p.vertices[f[i]];
-      const Eigen::Vector3d& b = p.vertices[f[(i + 1) % n]];
-      const bool ain = a.z() >= z_s, bin = b.z() >= z_s;
-      if (ain) poly.push_back(a);
-      if (ain != bin) {
-        const double s = (z_s - a.z()) / (b.z() - a.z());
-        Eigen::Vector3d c = a + s * (b - a);
-        c.z() = z_s;
-        poly.push_back(c);
-      }
-    }
-    for (size_t i = 1; i + 1 < poly.size(); ++i) {
-      const Eigen::Vector3d a = poly[0] - o, b = poly[i] - o, c = poly[i + 1] - o;
-      const double v = a.dot(b.cross(c)) / 6.0;
+  for (size_t f = 0; f + 1 < starts.size(); ++f) {
+    const size_t b = starts[f], e = starts[f + 1];
+    if (e - b < 3) continue;
+    const Eigen::Vector3d p0 = pts[b] - o;
+    for (size_t i = b + 1; i + 1 < e; ++i) {
+      const Eigen::Vector3d p1 = pts[i] - o, p2 = pts[i + 1] - o;
+      const double v = p0.dot(p1.cross(p2)) / 6.0;
       vol += v;
-      moment += v * (a + b + c) / 4.0;
+      moment += v * (p0 + p1 + p2) / 4.0;
     }
   }
+  VolumeCentroid out;
   if (vol > 0.0) {
     out.volume = vol;
     out.centroid = o + moment / vol;
@@ -110,10 +75,72 @@ inline VolumeCentroid SubmergedPart(const Polyhedron& p, double z_s) {
   return out;
 }
 
-// The part of a sphere (centre c, NED) with z >= z_s: a spherical cap.
+// The whole polyhedron, relative to the mean of its vertices.
+inline VolumeCentroid FullVolume(const Polyhedron& p) {
+  std::vector<Eigen::Vector3d> pts;
+  std::vector<size_t> starts{0};
+  Eigen::Vector3d o = Eigen::Vector3d::Zero();
+  for (const Eigen::Vector3d& v : p.vertices) o += v;
+  if (!p.vertices.empty()) o /= static_cast<double>(p.vertices.size());
+  for (const std::vector<int>& f : p.faces) {
+    for (int i : f) pts.push_back(p.vertices[i]);
+    starts.push_back(pts.size());
+  }
+  return SurfaceVolume(pts, starts, o);
+}
+
+// The part of `p` (in a frame with z down) with z >= z_s. Wholly below: the
+// full volume; wholly above: zero; cut: the clipped faces relative to the mean
+// of the cut points, which lies on the plane (so the cap adds nothing) and
+// within the body.
+// `vertices` are the polyhedron's, moved (faces index them).
+inline VolumeCentroid SubmergedPart(const std::vector<Eigen::Vector3d>& vertices,
+                                    const std::vector<std::vector<int>>& faces, double z_s) {
+  double lo = INFINITY, hi = -INFINITY;
+  for (const Eigen::Vector3d& v : vertices) {
+    lo = std::min(lo, v.z());
+    hi = std::max(hi, v.z());
+  }
+  if (vertices.empty() || hi <= z_s) return {};
+  if (lo >= z_s) {
+    Polyhedron whole{vertices, faces};
+    return FullVolume(whole);
+  }
+  std::vector<Eigen::Vector3d> pts;
+  std::vector<size_t> starts{0};
+  Eigen::Vector3d o = Eigen::Vector3d::Zero();
+  int cuts = 0;
+  for (const std::vector<int>& f : faces) {
+    // Sutherland-Hodgman against z >= z_s (keeps orientation).
+    const size_t n = f.size();
+    for (size_t i = 0; i < n; ++i) {
+      const Eigen::Vector3d& a = vertices[f[i]];
+      const Eigen::Vector3d& b = vertices[f[(i + 1) % n]];
+      const bool ain = a.z() >= z_s, bin = b.z() >= z_s;
+      if (ain) pts.push_back(a);
+      if (ain != bin) {
+        const double s = (z_s - a.z()) / (b.z() - a.z());
+        Eigen::Vector3d c = a + s * (b - a);
+        c.z() = z_s;
+        pts.push_back(c);
+        o += c;
+        ++cuts;
+      }
+    }
+    starts.push_back(pts.size());
+  }
+  if (cuts == 0) return {};  // only touching the plane
+  o /= cuts;
+  o.z() = z_s;
+  return SurfaceVolume(pts, starts, o);
+}
+
+inline VolumeCentroid SubmergedPart(const Polyhedron& p, double z_s) { return SubmergedPart(p.vertices, p.faces, z_s); }
+
+// The part of a sphere (centre c, z down) with z >= z_s: a spherical cap.
 inline VolumeCentroid SubmergedSphere(const Eigen::Vector3d& c, double r, double z_s) {
   VolumeCentroid out;
-  const double h = std::min(2.0 * r, std::max(0.0, c.z() + r - z_s));  // cap height below the surface
+  const double h = std::min(2.0 * r, std::max(0.0, (c.z() - z_s) + r));  // cap height below the surface
   if (h <= 0.0) return out;
   out.volume = M_PI * h * h * (3.0 * r - h) / 3.0;
   const double d = 3.0 * (2.0 * r - h) * (2.0 * r - h) / (4.0 * (3.0 * r - h));  // centre to cap centroid
