@@ -96,7 +96,8 @@ class Restoring {
         const r::MeshFit fit = r::MeshShape(q, triangles, R, t, &b);
         if (fit == r::MeshFit::kNone) {
           host.Warn("a mesh collision shape with " + std::to_string(q.size()) +
-                    " vertices encloses no volume (flat): it adds no buoyancy at the surface");
+                    " vertices gives no closed volume (flat, or no convex hull could be built): it adds no "
+                    "buoyancy at the surface");
           continue;
         }
         if (fit == r::MeshFit::kConvexHull)
