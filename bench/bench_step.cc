@@ -99,6 +99,47 @@ void BM_RigidBodyOnlyStep(benchmark::State& state) {
 }
 BENCHMARK(BM_RigidBodyOnlyStep);
 
+// Reset, clone and save/restore of the closed-loop world's running state
+// (what a vector environment or a sweep does between episodes), each with its
+// ratio to one bare Bullet step.
+fathom::Simulation ClosedLoop(fathom::PluginLoader* loader) {
+  return fathom::Simulation(
+      fathom::LoadWorldFile(std::string(FATHOM_SOURCE_DIR) + "/worlds/bluerov_closed_loop.world", {}), loader);
+}
+void Report(benchmark::State& state, std::chrono::steady_clock::time_point t0) {
+  const double ns =
+      std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - t0).count() / state.iterations();
+  state.counters["x_bare_bullet"] = ns / BareBulletNsPerStep();
+}
+void BM_ClosedLoopReset(benchmark::State& state) {
+  fathom::PluginLoader loader({FATHOM_PLUGIN_DIR});
+  fathom::Simulation sim = ClosedLoop(&loader);
+  uint64_t seed = 1;
+  const auto t0 = std::chrono::steady_clock::now();
+  for (auto _ : state) sim.Reset(++seed);
+  Report(state, t0);
+}
+BENCHMARK(BM_ClosedLoopReset);
+void BM_ClosedLoopClone(benchmark::State& state) {
+  fathom::PluginLoader loader({FATHOM_PLUGIN_DIR});
+  fathom::Simulation sim = ClosedLoop(&loader);
+  for (int i = 0; i < 2000; ++i) sim.Step();
+  const auto t0 = std::chrono::steady_clock::now();
+  for (auto _ : state) benchmark::DoNotOptimize(sim.Clone());
+  Report(state, t0);
+}
+BENCHMARK(BM_ClosedLoopClone);
+void BM_ClosedLoopSaveRestore(benchmark::State& state) {
+  fathom::PluginLoader loader({FATHOM_PLUGIN_DIR});
+  fathom::Simulation sim = ClosedLoop(&loader);
+  for (int i = 0; i < 2000; ++i) sim.Step();
+  const auto t0 = std::chrono::steady_clock::now();
+  for (auto _ : state) sim.RestoreState(sim.SaveState());
+  state.counters["state_bytes"] = static_cast<double>(sim.SaveState().size());
+  Report(state, t0);
+}
+BENCHMARK(BM_ClosedLoopSaveRestore);
+
 }  // namespace
 
 BENCHMARK_MAIN();

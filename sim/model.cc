@@ -117,15 +117,14 @@ std::shared_ptr<const Model> Model::Compile(const WorldSpec& spec, PluginLoader*
           if (dofs.empty()) dofs.push_back("all");
         }
         for (const std::string& d : dofs) {
-          std::vector<int> idx;
-          if (d == "all") {
-            idx = {0, 1, 2, 3, 4, 5};
-          } else {
-            const int k = DofIndex(d);
-            if (k < 0) throw InputError(w.path, ps.line, label + ": unknown DOF '" + d + "' in dofs" + DidYouMean(d, kDofWords));
-            idx = {k};
+          // "all", or one DOF: the range [first, last] of wrench components.
+          int first = 0, last = 5;
+          if (d != "all") {
+            first = last = DofIndex(d);
+            if (first < 0)
+              throw InputError(w.path, ps.line, label + ": unknown DOF '" + d + "' in dofs" + DidYouMean(d, kDofWords));
           }
-          for (int k : idx) {
+          for (int k = first; k <= last; ++k) {
             if (owner[k] >= 0) {
               const PluginModel& other = v.plugins[static_cast<size_t>(owner[k])];
               throw InputError(w.path, ps.line,

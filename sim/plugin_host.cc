@@ -287,6 +287,8 @@ int32_t PluginInstance::CollisionCb(void* ctx, int32_t index, fathom_shape_info*
       for (const Eigen::Vector3d& q : s.vertices) buf.insert(buf.end(), {q.x(), q.y(), q.z()});
       out->num_vertices = static_cast<int32_t>(s.vertices.size());
       out->vertices = buf.data();
+      out->num_indices = static_cast<int32_t>(s.indices.size());
+      out->indices = s.indices.empty() ? nullptr : s.indices.data();
       break;
     }
   }

@@ -249,6 +249,10 @@ void Simulation::CloseLogs() {
 
 void Simulation::Reset(uint64_t seed) {
   CloseLogs();
+  ResetTo(seed);
+}
+
+void Simulation::ResetTo(uint64_t seed) {
   seed_ = seed;
   world_info_.seed = seed;
   step_ = 0;
@@ -320,6 +324,9 @@ void Simulation::Load(const std::vector<unsigned char>& bytes) {
   std::map<std::string, std::map<std::string, std::map<std::string, double>>> metrics;
   in(seed, step, time, finished, metrics);
   if (!in.ok()) throw InputError("saved state: truncated");
+  // Saved with another seed: what plugins derived from the seed at configure
+  // (not part of their running state) must be that seed's.
+  if (seed != seed_) ResetTo(seed);
   // A fresh Bullet world (no stale contact cache), then the saved bodies.
   BuildBodies();
   bool ok = world_bus_->Load(in);

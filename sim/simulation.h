@@ -107,6 +107,7 @@ class Simulation {
 
   Simulation(std::shared_ptr<const Model> model, uint64_t seed, bool echo_warnings);
   void Load(const std::vector<unsigned char>& bytes);
+  void ResetTo(uint64_t seed);  // Reset without closing the logs
   void Build(bool echo_warnings);
   void BuildBodies();
   void RunPhase(int kind);

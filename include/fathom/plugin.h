@@ -122,7 +122,7 @@ typedef enum fathom_shape_type {
   FATHOM_SHAPE_BOX = 1,       /* size = full extents x y z of its frame */
   FATHOM_SHAPE_CYLINDER = 2,  /* size = radius, length (along its frame's z), 0 */
   FATHOM_SHAPE_SPHERE = 3,    /* size = radius, 0, 0 */
-  FATHOM_SHAPE_MESH = 4       /* vertices (xyz triples, shape frame, scaled) */
+  FATHOM_SHAPE_MESH = 4       /* vertices (xyz triples, shape frame, scaled), triangles */
 } fathom_shape_type;
 
 typedef struct fathom_shape_info {
@@ -132,6 +132,10 @@ typedef struct fathom_shape_info {
   double R[9];    /* rotation shape frame -> body FRD, row-major */
   int32_t num_vertices;
   const double* vertices;
+  /* Meshes: the triangles as vertex indices, three per triangle, in the
+   * mesh file's winding; num_indices = 3 x triangles (0 if the file has none). */
+  int32_t num_indices;
+  const uint32_t* indices;
 } fathom_shape_info;
 
 /* What the host offers a plugin instance. Valid from create to destroy. */

@@ -202,7 +202,8 @@ struct ShapeInfo {
   double size[3];       // see fathom_shape_info
   double xyz[3];        // body FRD, m
   double R[9];          // shape -> body FRD, row-major
-  std::vector<double> vertices;  // meshes
+  std::vector<double> vertices;  // meshes: xyz triples, shape frame
+  std::vector<uint32_t> indices; // meshes: triangles, three vertex indices each
 };
 
 // The host as a plugin sees it.
@@ -249,6 +250,7 @@ class Host {
       std::memcpy(s.xyz, si.xyz, sizeof s.xyz);
       std::memcpy(s.R, si.R, sizeof s.R);
       if (si.vertices) s.vertices.assign(si.vertices, si.vertices + 3 * si.num_vertices);
+      if (si.indices) s.indices.assign(si.indices, si.indices + si.num_indices);
       out.push_back(std::move(s));
     }
     return out;

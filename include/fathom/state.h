@@ -11,11 +11,14 @@
 // writes `template <class S> void State(S&) {}`.
 //
 // What a State visitor may list: arithmetic values and enums, any trivially
-// copyable struct (e.g. fathom::math::Gaussian, std::mt19937_64, fixed-size
-// Eigen matrices), std::vector, std::deque, std::array, std::optional,
-// std::pair, std::map of those, std::string, dynamic Eigen matrices, and any
-// type that has a State visitor of its own. Pointers are refused at compile
-// time: an address is meaningless in another instance.
+// copyable struct (copied whole, e.g. fathom::math::Gaussian, std::mt19937_64),
+// Eigen matrices (fixed-size as their coefficients, dynamic with their
+// dimensions), std::vector, std::deque, std::array and C arrays,
+// std::optional, std::pair, std::map of those, std::string, and any type that
+// has a State visitor of its own (the visitor wins over a whole copy, also
+// inside arrays and vectors). Pointers are refused at compile time: an
+// address is meaningless in another instance. A trivially copyable struct is
+// copied with every member, so it must hold no pointer.
 //
 // The bytes are native-endian and meant for the same build on the same
 // machine (a clone, a checkpoint to resume); they are not an archive format.
@@ -43,15 +46,30 @@ template <class T, class S, class = void>
 struct HasStateVisitor : std::false_type {};
 template <class T, class S>
 struct HasStateVisitor<T, S, std::void_t<decltype(std::declval<T&>().State(std::declval<S&>()))>> : std::true_type {};
+// Eigen matrices and arrays (anything with compile-time dimensions and data()).
 template <class T, class = void>
-struct IsEigenDynamic : std::false_type {};
+struct IsEigen : std::false_type {};
 template <class T>
-struct IsEigenDynamic<T, std::void_t<decltype(T::RowsAtCompileTime), decltype(std::declval<T&>().resize(0, 0)),
-                                     decltype(std::declval<T&>().data())>>
-    : std::bool_constant<!std::is_trivially_copyable_v<T>> {};
+struct IsEigen<T, std::void_t<decltype(T::RowsAtCompileTime), decltype(T::ColsAtCompileTime),
+                              decltype(std::declval<T&>().data())>> : std::true_type {};
 template <class T>
-inline constexpr bool kBulk = std::is_trivially_copyable_v<T> && !std::is_pointer_v<T> &&
-                              !HasStateVisitor<T, StateWriter>::value;
+constexpr bool EigenFixed() {
+  if constexpr (IsEigen<T>::value)
+    return T::RowsAtCompileTime > 0 && T::ColsAtCompileTime > 0;
+  else
+    return false;
+}
+// Copied as raw bytes: trivially copyable, no pointer, no visitor, and for
+// arrays, elements that are bulk themselves.
+template <class T>
+struct Bulk : std::bool_constant<std::is_trivially_copyable_v<T> && !std::is_pointer_v<T> &&
+                                 !HasStateVisitor<T, StateWriter>::value && !IsEigen<T>::value> {};
+template <class U, size_t N>
+struct Bulk<std::array<U, N>> : Bulk<U> {};
+template <class U, size_t N>
+struct Bulk<U[N]> : Bulk<U> {};
+template <class T>
+inline constexpr bool kBulk = Bulk<T>::value;
 }  // namespace state_detail
 
 // Appends the listed values to a byte buffer.
@@ -77,9 +95,13 @@ class StateWriter {
     static_assert(!std::is_pointer_v<T>, "a pointer is not running state: list what it points to");
     if constexpr (state_detail::HasStateVisitor<T, StateWriter>::value) {
       const_cast<T&>(v).State(*this);
-    } else if constexpr (std::is_trivially_copyable_v<T>) {
+    } else if constexpr (state_detail::kBulk<T>) {
       Bytes(&v, sizeof v);
-    } else if constexpr (state_detail::IsEigenDynamic<T>::value) {
+    } else if constexpr (std::is_array_v<T>) {
+      for (const auto& u : v) Write(u);
+    } else if constexpr (state_detail::EigenFixed<T>()) {
+      Bytes(v.data(), sizeof(*v.data()) * static_cast<size_t>(v.size()));
+    } else if constexpr (state_detail::IsEigen<T>::value) {
       Count(static_cast<size_t>(v.rows()));
       Count(static_cast<size_t>(v.cols()));
       Bytes(v.data(), sizeof(*v.data()) * static_cast<size_t>(v.size()));
@@ -167,12 +189,19 @@ class StateReader {
   void Read(T& v) {
     if constexpr (state_detail::HasStateVisitor<T, StateReader>::value) {
       v.State(*this);
-    } else if constexpr (std::is_trivially_copyable_v<T>) {
+    } else if constexpr (state_detail::kBulk<T>) {
       Bytes(&v, sizeof v);
-    } else if constexpr (state_detail::IsEigenDynamic<T>::value) {
+    } else if constexpr (std::is_array_v<T>) {
+      for (auto& u : v) Read(u);
+    } else if constexpr (state_detail::EigenFixed<T>()) {
+      Bytes(v.data(), sizeof(*v.data()) * static_cast<size_t>(v.size()));
+    } else if constexpr (state_detail::IsEigen<T>::value) {
       size_t r = 0, c = 0;
       if (!Count(&r, 0) || !Count(&c, 0)) return;
-      if (c != 0 && r > static_cast<size_t>(end_ - p_) / (c * sizeof(*v.data()))) {
+      // Dimensions that do not fit the bytes left, or a fixed dimension that differs, are refused.
+      if ((c != 0 && r > static_cast<size_t>(end_ - p_) / (c * sizeof(*v.data()))) ||
+          (T::RowsAtCompileTime > 0 && r != static_cast<size_t>(T::RowsAtCompileTime)) ||
+          (T::ColsAtCompileTime > 0 && c != static_cast<size_t>(T::ColsAtCompileTime))) {
         ok_ = false;
         return;
       }

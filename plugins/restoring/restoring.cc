@@ -12,17 +12,9 @@ using fathom::restoring::BodyShape;
 
 Eigen::Vector3d FluToFrd(const Eigen::Vector3d& v) { return {v.x(), -v.y(), -v.z()}; }
 
-// A mesh's triangles (three vertex indices each) once the host gives them as
-// ShapeInfo::indices; until then none, and the mesh counts as the convex hull
-// of its vertices.
-template <class Shape>
-auto MeshTriangles(const Shape& s, int) -> decltype(std::vector<int>(s.indices.begin(), s.indices.end())) {
-  return std::vector<int>(s.indices.begin(), s.indices.end());
-}
-template <class Shape>
-std::vector<int> MeshTriangles(const Shape&, long) {
-  return {};
-}
+// A mesh's triangles, three vertex indices each, as the host gives them
+// (fathom_shape_info::indices); none if the mesh file has none.
+std::vector<int> MeshTriangles(const fathom::ShapeInfo& s) { return std::vector<int>(s.indices.begin(), s.indices.end()); }
 
 class Restoring {
  public:
@@ -91,7 +83,7 @@ class Restoring {
         std::vector<Eigen::Vector3d> q;
         for (size_t i = 0; i + 2 < s.vertices.size(); i += 3)
           q.emplace_back(s.vertices[i], s.vertices[i + 1], s.vertices[i + 2]);
-        const std::vector<int> triangles = MeshTriangles(s, 0);
+        const std::vector<int> triangles = MeshTriangles(s);
         BodyShape b;
         const r::MeshFit fit = r::MeshShape(q, triangles, R, t, &b);
         if (fit == r::MeshFit::kNone) {

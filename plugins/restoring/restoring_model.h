@@ -15,11 +15,10 @@
 //   box       the clipped polyhedron (submerged_volume.h)
 //   sphere    the spherical cap
 //   cylinder  the true cylinder, end caps included (cylinder_volume.h)
-//   mesh      the convex hull of its vertices (mesh_volume.h): exact for a
-//             convex mesh, the hull of a concave one (as Bullet's collision
-//             shape is). The host gives mesh vertices, not triangles; once it
-//             gives them (ShapeInfo::indices) a closed triangle mesh is used
-//             as it is, concave or not.
+//   mesh      a closed triangle mesh (the host passes the file's triangles,
+//             ShapeInfo::indices) as it is, concave or not; otherwise the
+//             convex hull of its vertices (mesh_volume.h): exact for a convex
+//             mesh, the hull of a concave one (as Bullet's collision shape is).
 // A shape wholly below the surface contributes its full volume and centroid,
 // computed once: fully submerged, phi = 1 and r_b' = r_b exactly, wherever the
 // vehicle is. Only the surface's height relative to the vehicle, z_s - z,

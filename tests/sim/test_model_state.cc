@@ -7,7 +7,9 @@
 // Gauss-Markov current, disturbances, scripted PRBS, metrics.
 #include <gtest/gtest.h>
 
+#include <cstring>
 #include <filesystem>
+#include <map>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -68,6 +70,26 @@ size_t Rows(const std::string& csv) {
   size_t n = 0;
   for (char c : csv) n += c == '\n';
   return n - 1;
+}
+
+// Metrics maps equal value for value, bit for bit (NaN included: a metric
+// that is undefined in one run is undefined in the other).
+using Metrics = std::map<std::string, std::map<std::string, std::map<std::string, double>>>;
+void ExpectSameMetrics(const Metrics& a, const Metrics& b) {
+  ASSERT_EQ(a.size(), b.size());
+  for (const auto& [scope, plugins] : a) {
+    ASSERT_TRUE(b.count(scope)) << scope;
+    ASSERT_EQ(plugins.size(), b.at(scope).size()) << scope;
+    for (const auto& [plugin, values] : plugins) {
+      const auto& other = b.at(scope).at(plugin);
+      ASSERT_EQ(values.size(), other.size()) << scope << "/" << plugin;
+      for (const auto& [name, v] : values) {
+        ASSERT_TRUE(other.count(name)) << name;
+        const double w = other.at(name);
+        EXPECT_EQ(std::memcmp(&v, &w, sizeof v), 0) << scope << "/" << plugin << "/" << name << ": " << v << " vs " << w;
+      }
+    }
+  }
 }
 
 struct Case {
@@ -179,11 +201,11 @@ TEST_P(ModelState, MetricsOfAResetOrClonedRunEqualTheFreshRun) {
   std::unique_ptr<Simulation> clone = sim.Clone();
   clone->Run();
   sim.Run();
-  EXPECT_EQ(clone->metrics(), fresh.metrics());
-  EXPECT_EQ(sim.metrics(), fresh.metrics());
+  ExpectSameMetrics(clone->metrics(), fresh.metrics());
+  ExpectSameMetrics(sim.metrics(), fresh.metrics());
   sim.Reset();
   sim.Run();
-  EXPECT_EQ(sim.metrics(), fresh.metrics());
+  ExpectSameMetrics(sim.metrics(), fresh.metrics());
 }
 
 const char* const kCurrentLosWorld = R"(<world name="current_los" seed="5">
@@ -193,7 +215,7 @@ const char* const kCurrentLosWorld = R"(<world name="current_los" seed="5">
     <plugin file="state_sensor" rate="50"><power all="1e-4"/></plugin>
     <plugin file="references" rate="10"><step at="0" u="0.5" v="0" z="1" roll="0" pitch="0"/></plugin>
     <plugin file="los" rate="10" lookahead="3">
-      <path depth="1"><line start="0 0" end="60 0"/></path>
+      <path depth="1"><line start="0 0" end="60 0"/></path><speed u="0.5"/>
     </plugin>
     <plugin file="smc_simple" rate="10" dofs="u v yaw" vehicle="bluerov2_heavy"/>
     <plugin file="pid" rate="10" dofs="z roll pitch">
