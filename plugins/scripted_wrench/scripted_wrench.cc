@@ -1,4 +1,5 @@
 // scripted_wrench: the manual is plugins/scripted_wrench/schedule.h.
+#include <fathom/marine/names.h>
 #include <fathom/plugin.hpp>
 
 #include <filesystem>
@@ -192,7 +193,8 @@ class ScriptedWrench {
     if (!in) fail(0, "cannot read the wrench file");
     std::string line;
     int n = 0;
-    const std::vector<std::string> expected = {"t", "X", "Y", "Z", "K", "M", "N"};
+    std::vector<std::string> expected = {"t"};  // t X Y Z K M N
+    expected.insert(expected.end(), fathom::marine::kWrenchNames.begin(), fathom::marine::kWrenchNames.end());
     while (std::getline(in, line)) {
       ++n;
       if (!line.empty() && line.back() == '\r') line.pop_back();

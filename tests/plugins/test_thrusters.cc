@@ -1,14 +1,18 @@
-// Tests of plugins/thrusters: the pure model (thruster_model.h) against analytic
-// results, then the plugin in a world with the BlueROV2 Heavy URDF.
+// Tests of plugins/thrusters: the pure model (<fathom/marine/thruster_model.h>)
+// against analytic results, the configuration reader (thruster_config.h) on a
+// model given by lookups, then the plugin in a world with the BlueROV2 Heavy URDF.
 #include <fathom/marine/thruster_model.h>
 
+#include <fathom/marine/thruster_config.h>
 #include <fathom/signals.h>
 #include <gtest/gtest.h>
+#include <tinyxml2.h>
 
 #include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -345,6 +349,123 @@ TEST(ThrusterModel, WrenchIsTheConfigurationMatrixTimesThrust) {
   const double cmd[2] = {2.0, 3.0};
   const marine::Vector6d wb = bank.Step(0, kDt, cmd);
   EXPECT_NEAR((wb - expected).norm(), 0.0, 1e-12);
+}
+
+// ------------------------------------------------------- the thruster configuration reader
+
+// A model the reader sees only through its blocks and two lookups (the way the
+// host shows it to the plugin): two thruster joints j1, j2 on links l1, l2.
+marine::ThrusterModelView TwoThrusterModel(const std::string& block, std::vector<int> lines = {}) {
+  marine::ThrusterModelView m;
+  m.path = "/models/two.urdf";
+  m.blocks.push_back({block, std::move(lines)});
+  m.joint_child = [](const std::string& j) -> std::optional<std::string> {
+    if (j == "j1") return std::string("l1");
+    if (j == "j2") return std::string("l2");
+    return std::nullopt;
+  };
+  m.link = [](const std::string& l) -> std::optional<marine::LinkPose> {
+    marine::LinkPose p;
+    if (l == "l1") p.position = Eigen::Vector3d(1, 0, 0), p.axis = Eigen::Vector3d(0, 0, 2);  // normalised by the reader
+    else if (l == "l2") p.position = Eigen::Vector3d(0, 1, 0), p.axis = Eigen::Vector3d(1, 0, 0);
+    else return std::nullopt;
+    return p;
+  };
+  return m;
+}
+
+const char* const kTwoBlock =
+    "<gazebo>\n"
+    "  <plugin filename=\"fathom-thrusters\" name=\"fathom::Thrusters\">\n"
+    "    <thruster joint=\"j1\"/>\n"
+    "    <thruster joint=\"j2\"/>\n"
+    "    <max_rpm>3000</max_rpm>\n"
+    "    <forward_coefficient>2e-6</forward_coefficient>\n"
+    "    <reverse_coefficient>-1e-6</reverse_coefficient>\n"
+    "  </plugin>\n"
+    "</gazebo>\n";
+
+TEST(ThrusterConfig, ReadsTheBlockThroughTheLookupsWithOverrides) {
+  marine::ThrusterOverrides o;
+  o.Set("command", "thrust");
+  o.Set("dead_zone", "10");
+  const marine::ThrusterConfig c = marine::ReadThrusterConfig(TwoThrusterModel(kTwoBlock), o);
+  ASSERT_EQ(c.thrusters.size(), 2u);
+  EXPECT_EQ(c.joints, (std::vector<std::string>{"j1", "j2"}));
+  EXPECT_EQ(c.command, Command::kThrust);
+  EXPECT_EQ(c.delay, 0.0);
+  const Thruster& t1 = c.thrusters[0];
+  EXPECT_EQ(t1.position, Eigen::Vector3d(1, 0, 0));
+  EXPECT_EQ(t1.direction, Eigen::Vector3d(0, 0, 1));
+  EXPECT_EQ(c.thrusters[1].direction, Eigen::Vector3d(1, 0, 0));
+  EXPECT_EQ(t1.rotor_min, -3000.0);
+  EXPECT_EQ(t1.rotor_max, 3000.0);
+  EXPECT_EQ(t1.dead_zone, 10.0);
+  EXPECT_EQ(t1.dynamics, Dynamics::kZeroOrder);
+  EXPECT_DOUBLE_EQ(t1.max_thrust(), 2e-6 * 3000 * 3000);
+  EXPECT_DOUBLE_EQ(t1.min_thrust(), -1e-6 * 3000 * 3000);
+  // An override replaces the block's value for every thruster; a joint list replaces the block's.
+  o.Set("max_rpm", "2000", 12);
+  o.joints.push_back({"thruster.joint", "j2", 13});
+  const marine::ThrusterConfig d = marine::ReadThrusterConfig(TwoThrusterModel(kTwoBlock), o);
+  ASSERT_EQ(d.joints, (std::vector<std::string>{"j2"}));
+  EXPECT_EQ(d.thrusters[0].rotor_max, 2000.0);
+}
+
+// The error of `f`: ThrusterConfigError, else a test failure.
+marine::ThrusterConfigError ConfigError(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const marine::ThrusterConfigError& e) {
+    return e;
+  }
+  ADD_FAILURE() << "no ThrusterConfigError";
+  return marine::ThrusterConfigError(marine::ThrusterConfigError::Source::kModel, "", 0, "");
+}
+
+TEST(ThrusterConfig, ErrorsNameTheUrdfLineOrTheOverride) {
+  // The block as if it started on line 41 of the URDF: element k's line is 40 + its line in the text.
+  std::string bad = kTwoBlock;
+  bad.replace(bad.find("3000"), 4, "fast");
+  tinyxml2::XMLDocument doc;
+  ASSERT_EQ(doc.Parse(bad.c_str()), tinyxml2::XML_SUCCESS);
+  std::vector<int> lines = marine::ElementLines(doc.RootElement());
+  for (int& l : lines) l += 40;
+  marine::ThrusterConfigError e =
+      ConfigError([&] { marine::ReadThrusterConfig(TwoThrusterModel(bad, lines), marine::ThrusterOverrides()); });
+  EXPECT_EQ(e.source(), marine::ThrusterConfigError::Source::kModel);
+  EXPECT_STREQ(e.what(), "/models/two.urdf:45: fathom::Thrusters block, <max_rpm>: expected a number, got 'fast'");
+  // Without lines (the plugin host's blocks) the message names the file alone.
+  e = ConfigError([&] { marine::ReadThrusterConfig(TwoThrusterModel(bad), marine::ThrusterOverrides()); });
+  EXPECT_EQ(std::string(e.what()).rfind("/models/two.urdf: fathom::Thrusters block, <max_rpm>:", 0), 0u) << e.what();
+
+  // An override: its key and line, the message about the value.
+  marine::ThrusterOverrides o;
+  o.Set("max_rpm", "-5", 7);
+  e = ConfigError([&] { marine::ReadThrusterConfig(TwoThrusterModel(kTwoBlock), o); });
+  EXPECT_EQ(e.source(), marine::ThrusterConfigError::Source::kOverride);
+  EXPECT_EQ(e.key(), "max_rpm");
+  EXPECT_EQ(e.line(), 7);
+  EXPECT_STREQ(e.what(), "expected max_rpm > 0, got -5");
+  marine::ThrusterOverrides typo;
+  typo.Set("maxrpm", "1", 3);
+  e = ConfigError([&] { marine::ReadThrusterConfig(TwoThrusterModel(kTwoBlock), typo); });
+  EXPECT_EQ(e.key(), "maxrpm");
+  EXPECT_NE(std::string(e.what()).find("did you mean 'max_rpm'"), std::string::npos) << e.what();
+
+  // A joint the model lacks: the line of its <thruster> element.
+  std::string missing = kTwoBlock;
+  missing.replace(missing.find("\"j2\""), 4, "\"j9\"");
+  ASSERT_EQ(doc.Parse(missing.c_str()), tinyxml2::XML_SUCCESS);
+  e = ConfigError([&] {
+    marine::ReadThrusterConfig(TwoThrusterModel(missing, marine::ElementLines(doc.RootElement())),
+                               marine::ThrusterOverrides());
+  });
+  EXPECT_STREQ(e.what(), "/models/two.urdf:4: thruster 2 (joint 'j9'): the model has no such joint");
+  // No thrusters at all.
+  marine::ThrusterModelView bare = TwoThrusterModel("<gazebo/>");
+  e = ConfigError([&] { marine::ReadThrusterConfig(bare, marine::ThrusterOverrides()); });
+  EXPECT_EQ(std::string(e.what()).rfind("/models/two.urdf: no thrusters:", 0), 0u) << e.what();
 }
 
 // ------------------------------------------------------------ the plugin in a world
