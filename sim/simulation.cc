@@ -37,9 +37,21 @@ constexpr uint32_t kStateFormat = 1;
 
 }  // namespace
 
+// The Bullet world of one running state. Its collision pools are sized for a
+// few vehicles (Bullet allocates beyond them on demand): Bullet's defaults
+// (4096 manifolds and algorithms) cost ~15 ms of allocation and zeroing, paid
+// at every reset, clone and restore, which rebuild the world.
+btDefaultCollisionConstructionInfo SmallPools() {
+  btDefaultCollisionConstructionInfo info;
+  info.m_defaultMaxPersistentManifoldPoolSize = 64;
+  info.m_defaultMaxCollisionAlgorithmPoolSize = 64;
+  return info;
+}
+
 class PhysicsWorld {
  public:
-  PhysicsWorld() : dispatcher_(&config_), world_(&dispatcher_, &broadphase_, &solver_, &config_) {
+  PhysicsWorld()
+      : config_(SmallPools()), dispatcher_(&config_), world_(&dispatcher_, &broadphase_, &solver_, &config_) {
     world_.setGravity(btVector3(0, 0, 0));
   }
   btDiscreteDynamicsWorld* world() { return &world_; }

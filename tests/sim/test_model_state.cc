@@ -97,6 +97,8 @@ struct Case {
   double duration;        // s
 };
 
+void PrintTo(const Case& c, std::ostream* os) { *os << c.world.substr(0, c.world.find('\n')) << ", " << c.duration << " s"; }
+
 class ModelState : public ::testing::TestWithParam<Case> {
  protected:
   void SetUp() override {
