@@ -8,6 +8,7 @@
 
 #include <fathom/signals.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -205,6 +206,33 @@ std::string TableModel(const std::string& dir, const std::string& table) {
   const std::string path = dir + "/table.urdf";
   std::ofstream(path) << urdf;
   return path;
+}
+
+// A bad value in the URDF's thruster block: the message names the file and
+// the line of the element, read straight from the URDF (no world around it).
+TEST(ThrusterWrench, BadBlockValueNamesTheUrdfFileAndLine) {
+  const std::string dir = testing::TempDir("thruster_wrench_badline");
+  std::ifstream in(BlueRov());
+  std::stringstream ss;
+  ss << in.rdbuf();
+  std::string urdf = ss.str();
+  const std::string good = "<max_rpm>3200</max_rpm>";
+  const size_t at = urdf.find(good);
+  ASSERT_NE(at, std::string::npos);
+  urdf.replace(at, good.size(), "<max_rpm>fast</max_rpm>");
+  const int line = 1 + static_cast<int>(std::count(urdf.begin(), urdf.begin() + static_cast<long>(at), '\n'));
+  const std::string path = dir + "/bad.urdf";
+  std::ofstream(path) << urdf;
+  const std::string m = testing::Catch([&] { ThrusterWrench::FromModel(path); });
+  EXPECT_NE(m.find(path + ":" + std::to_string(line) + ": fathom::Thrusters block, <max_rpm>: expected a number, got 'fast'"),
+            std::string::npos)
+      << m;
+  EXPECT_THROW(ThrusterWrench::FromModel(path), InputError);
+  // A bad parameter of the caller names the parameter and the URDF.
+  const std::string p = testing::Catch([&] { ReadThrusters(LoadVehicleModel(BlueRov()), {{"max_rpm", "-1"}}); });
+  EXPECT_NE(p.find(BlueRov()), std::string::npos) << p;
+  EXPECT_NE(p.find("parameter 'max_rpm': expected max_rpm > 0, got -1"), std::string::npos) << p;
+  std::filesystem::remove_all(dir);
 }
 
 TEST(ThrusterWrench, UsesTheModelsThrustTable) {
