@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <cstring>
 #include <iostream>
+#include <optional>
 #include <set>
 
 #include "sim/bus.h"
@@ -229,16 +230,12 @@ void PluginInstance::WarnCb(void* ctx, const char* message) {
 int32_t PluginInstance::LinkCb(void* ctx, const char* link_name, fathom_link_info* out) {
   const VehicleEntry* v = Self(ctx)->vehicle_;
   if (!v || !link_name || !out) return 0;
-  auto it = v->model.links.find(link_name);
-  if (it == v->model.links.end()) return 0;
-  const Eigen::Matrix3d& F = frames::FrdFromFlu();
-  const Eigen::Vector3d p = F * it->second.pose.translation();
-  const Eigen::Matrix3d R = F * it->second.pose.linear();
-  const Eigen::Vector3d a = F * it->second.axis;
+  const std::optional<LinkFrameFrd> link = LinkInBodyFrd(v->model, link_name);
+  if (!link) return 0;
   for (int i = 0; i < 3; ++i) {
-    out->xyz[i] = p[i];
-    out->axis[i] = a[i];
-    for (int j = 0; j < 3; ++j) out->R[3 * i + j] = R(i, j);
+    out->xyz[i] = link->xyz[i];
+    out->axis[i] = link->axis[i];
+    for (int j = 0; j < 3; ++j) out->R[3 * i + j] = link->R(i, j);
   }
   return 1;
 }
