@@ -286,8 +286,9 @@ void Simulation::ResetTo(uint64_t seed) {
 
 std::unique_ptr<Simulation> Simulation::Clone() const {
   // Configured like this one (its warnings were shown already), then given this state.
+  // A fresh object: nothing to keep if the bytes failed, so Load without RestoreState's backup.
   std::unique_ptr<Simulation> c(new Simulation(model_, seed_, false));
-  c->RestoreState(SaveState());
+  c->Load(SaveState());
   return c;
 }
 

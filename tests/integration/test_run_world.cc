@@ -13,13 +13,7 @@ namespace fathom {
 namespace {
 
 using testing::BuildWorld;
-
-std::string ReadFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using testing::ReadFile;
 
 const char* kWorld = R"(<world name="e2e" seed="3">
   <physics step="0.001" duration="5"/>

@@ -27,22 +27,17 @@ namespace {
 
 namespace fs = std::filesystem;
 using testing::Catch;
+using testing::ReadFile;
 using testing::SourceDir;
 using testing::TempDir;
-
-std::string ReadFile(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 // Every vehicle's CSV text, in vehicle order.
 using Logs = std::vector<std::string>;
 
 Logs ReadLogs(const Simulation& sim, const std::string& dir) {
   Logs out;
-  for (int i = 0; i < sim.num_vehicles(); ++i) out.push_back(ReadFile(fs::path(dir) / (sim.vehicle_name(i) + ".csv")));
+  for (int i = 0; i < sim.num_vehicles(); ++i)
+    out.push_back(ReadFile((fs::path(dir) / (sim.vehicle_name(i) + ".csv")).string()));
   return out;
 }
 

@@ -15,6 +15,7 @@
 #include <fstream>
 #include <functional>
 #include <memory>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -36,6 +37,14 @@ inline std::string TempDir(const std::string& tag = "fathom_test") {
   buf.push_back('\0');
   const char* d = mkdtemp(buf.data());
   return d ? std::string(d) : std::string();
+}
+
+// The whole content of a file, "" if it cannot be read.
+inline std::string ReadFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
 }
 
 // The message of what `f` throws, or "" if it throws nothing.
