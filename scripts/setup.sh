@@ -19,6 +19,7 @@ packages=(
   libosmesa6-dev libgl-dev libpng-dev   # headless rendering (software OpenGL)
   libstb-dev fonts-dejavu-core          # overlay text, plots
   libceres-dev                          # fathom identify (system identification)
+  libgsl-dev                            # tests: an independent reference ODE integrator (rk8pd)
 )
 
 missing=()
