@@ -7,6 +7,7 @@
 #include <fathom/signals.h>
 #include <fathom/state.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -86,6 +87,11 @@ struct Simulation::VehicleRun {
   // The factorisation of the last M_RB + M_A (a cache: NaN = none yet).
   Matrix6d M_factored = Matrix6d::Constant(std::nan(""));
   Eigen::PartialPivLU<Matrix6d> lu;
+  // The host-side ideal controller (SetExternalWrench / SetExternalThrust).
+  bool ext_owned[6] = {false, false, false, false, false, false};
+  double ext_tau[6] = {0, 0, 0, 0, 0, 0};
+  std::vector<double> ext_cmd;  // empty: none
+  double* thruster_cmd = nullptr;
 
   const std::string& name() const { return entry->spec.name; }
 };
@@ -289,7 +295,36 @@ std::unique_ptr<Simulation> Simulation::Clone() const {
   // A fresh object: nothing to keep if the bytes failed, so Load without RestoreState's backup.
   std::unique_ptr<Simulation> c(new Simulation(model_, seed_, false));
   c->Load(SaveState());
+  for (size_t i = 0; i < vehicles_.size(); ++i) {
+    const VehicleRun& from = *vehicles_[i];
+    VehicleRun& to = *c->vehicles_[i];
+    std::copy(from.ext_owned, from.ext_owned + 6, to.ext_owned);
+    std::copy(from.ext_tau, from.ext_tau + 6, to.ext_tau);
+    to.ext_cmd = from.ext_cmd;
+    to.thruster_cmd = to.ext_cmd.empty() ? nullptr : to.bus.Get("thruster_cmd", static_cast<int>(to.ext_cmd.size()));
+  }
   return c;
+}
+
+void Simulation::SetExternalWrench(int i, const bool owned[6], const double tau[6]) {
+  VehicleRun& v = *vehicles_[static_cast<size_t>(i)];
+  std::copy(owned, owned + 6, v.ext_owned);
+  std::copy(tau, tau + 6, v.ext_tau);
+}
+
+bool Simulation::SetExternalThrust(int i, const double* cmd, int n) {
+  VehicleRun& v = *vehicles_[static_cast<size_t>(i)];
+  if (n <= 0 || v.bus.Size("thruster_cmd") != n) return false;
+  v.thruster_cmd = v.bus.Get("thruster_cmd", n);
+  v.ext_cmd.assign(cmd, cmd + n);
+  return true;
+}
+
+void Simulation::ClearExternal(int i) {
+  VehicleRun& v = *vehicles_[static_cast<size_t>(i)];
+  std::fill(v.ext_owned, v.ext_owned + 6, false);
+  v.ext_cmd.clear();
+  v.thruster_cmd = nullptr;
 }
 
 std::vector<unsigned char> Simulation::SaveState() const {
@@ -390,7 +425,12 @@ void Simulation::RunPhase(int kind) {
         for (int k = 0; k < 6; ++k)
           if (p->owned()[k]) v->tau[k] = p->wrench_out()[k];
       }
+      // Then the host-side ideal controller's DOFs, over the plugins'.
+      for (int k = 0; k < 6; ++k)
+        if (v->ext_owned[k]) v->tau[k] = v->ext_tau[k];
     }
+    if (kind == FATHOM_KIND_ALLOCATOR && v->thruster_cmd)
+      std::copy(v->ext_cmd.begin(), v->ext_cmd.end(), v->thruster_cmd);
   }
 }
 

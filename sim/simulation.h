@@ -96,6 +96,17 @@ class Simulation {
   int signal_size(int i, const std::string& name) const;
   // Log column names of vehicle i.
   std::vector<std::string> log_columns(int i) const;
+
+  // A host-side ideal controller (the Python module's set_wrench/set_thrust).
+  // Every step, after the controllers phase, the DOFs X Y Z K M N with
+  // owned[k] set take tau[k] in "tau", over any controller plugin's output;
+  // after the allocators phase, "thruster_cmd" takes `cmd`. The commands are
+  // held until set again or cleared. They are host input, not running state:
+  // SaveState/RestoreState and Reset leave them as they are; Clone copies them.
+  void SetExternalWrench(int i, const bool owned[6], const double tau[6]);
+  // false (and nothing set) if vehicle i has no "thruster_cmd" of n elements.
+  bool SetExternalThrust(int i, const double* cmd, int n);
+  void ClearExternal(int i);
   // Metrics plugins reported at the end of the run: vehicle -> plugin -> name -> value.
   const std::map<std::string, std::map<std::string, std::map<std::string, double>>>& metrics() const {
     return metrics_;
