@@ -320,6 +320,16 @@ bool Simulation::SetExternalThrust(int i, const double* cmd, int n) {
   return true;
 }
 
+void Simulation::CurrentState(int i, double out[12]) const {
+  const VehicleRun& v = *vehicles_[static_cast<size_t>(i)];
+  v.body->ReadState(out);
+  if (v.entry->spec.planar) {  // as Step() projects it
+    out[FATHOM_Z] = v.entry->spec.xyz[2];
+    out[FATHOM_ROLL] = out[FATHOM_PITCH] = 0.0;
+    out[FATHOM_W] = out[FATHOM_P] = out[FATHOM_Q] = 0.0;
+  }
+}
+
 void Simulation::ClearExternal(int i) {
   VehicleRun& v = *vehicles_[static_cast<size_t>(i)];
   std::fill(v.ext_owned, v.ext_owned + 6, false);
@@ -415,6 +425,7 @@ void Simulation::RunPhase(int kind) {
   const double t = time();
   for (auto& p : world_plugins_)
     if (p->kind() == kind && p->Due(step_)) p->Step(t, step_);
+  if (kind == FATHOM_KIND_CONTROLLER && controller_hook_) controller_hook_(t, step_);
   for (auto& v : vehicles_) {
     for (auto& p : v->plugins)
       if (p->kind() == kind && p->Due(step_)) p->Step(t, step_);

@@ -107,6 +107,15 @@ class Simulation {
   // false (and nothing set) if vehicle i has no "thruster_cmd" of n elements.
   bool SetExternalThrust(int i, const double* cmd, int n);
   void ClearExternal(int i);
+  // Called once per step in the controllers phase, after the world plugins,
+  // before the vehicles' controller plugins and the external commands above, with the
+  // step's time and index: a host-side controller (Python) computes there from
+  // this step's "state_meas" and "ref" and sets its commands, exactly as a
+  // controller plugin would. Not copied by Clone; empty to remove.
+  void SetControllerHook(std::function<void(double t, uint64_t step)> hook) { controller_hook_ = std::move(hook); }
+  // The true state of vehicle i now, at time() (the "state" signal holds the
+  // state at the start of the last step): read from the body.
+  void CurrentState(int i, double out[12]) const;
   // Metrics plugins reported at the end of the run: vehicle -> plugin -> name -> value.
   const std::map<std::string, std::map<std::string, std::map<std::string, double>>>& metrics() const {
     return metrics_;
@@ -140,6 +149,7 @@ class Simulation {
   uint64_t step_ = 0;
   bool finished_ = false;
   std::map<std::string, std::map<std::string, std::map<std::string, double>>> metrics_;
+  std::function<void(double t, uint64_t step)> controller_hook_;
 };
 
 }  // namespace fathom
