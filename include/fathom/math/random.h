@@ -16,11 +16,11 @@ class Gaussian {
   explicit Gaussian(uint64_t seed = 0) { Seed(seed); }
   void Seed(uint64_t seed) {
     engine_.seed(seed);
-    has_spare_ = false;
+    has_spare_ = 0;
   }
   double operator()() {
     if (has_spare_) {
-      has_spare_ = false;
+      has_spare_ = 0;
       return spare_;
     }
     // 53-bit uniforms: u1 in (0, 1] (log finite), u2 in [0, 1).
@@ -29,14 +29,17 @@ class Gaussian {
     const double r = std::sqrt(-2.0 * std::log(u1));
     const double a = 2.0 * M_PI * u2;
     spare_ = r * std::sin(a);
-    has_spare_ = true;
+    has_spare_ = 1;
     return r * std::cos(a);
   }
 
  private:
   std::mt19937_64 engine_;
   double spare_ = 0.0;
-  bool has_spare_ = false;
+  // A whole word, not a bool: plugins save a Gaussian as its bytes
+  // (<fathom/state.h>, trivially copyable), and a bool would leave 7 bytes of
+  // uninitialised padding in every saved state.
+  uint64_t has_spare_ = 0;
 };
 
 }  // namespace fathom::math
