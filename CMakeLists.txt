@@ -130,3 +130,6 @@ add_subdirectory(sysid)
 if(FATHOM_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
+# The Python module `fathom` (pybind11; skipped, with a message, without
+# pybind11-dev / python3-dev): docs/python.md.
+add_subdirectory(python)

@@ -20,6 +20,7 @@ packages=(
   libstb-dev fonts-dejavu-core          # overlay text, plots
   libceres-dev                          # fathom identify (system identification)
   libgsl-dev                            # tests: an independent reference ODE integrator (rk8pd)
+  pybind11-dev python3-dev python3-numpy python3-pytest   # the Python module `fathom` (docs/python.md)
 )
 
 missing=()

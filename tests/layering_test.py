@@ -45,10 +45,12 @@ LAYERS = {
     "sysid": {"sdk", "sim", "sysid"},
     "app": {"sdk", "sim", "render", "sysid", "app"},
     "examples": {"sdk"},
+    "python": {"sdk", "sim", "python"},
 }
 # Top-level folders that are layers (the SDK is include/).
 FOLDER_LAYER = {"include": "sdk", "sim": "sim", "plugins": "plugins", "controllers": "controllers",
-                "render": "render", "sysid": "sysid", "app": "app", "examples": "examples"}
+                "render": "render", "sysid": "sysid", "app": "app", "examples": "examples",
+                "python": "python"}
 NOT_SCANNED = {"tests", "bench"}
 SOURCE_EXT = (".h", ".hh", ".hpp", ".hxx", ".inl", ".ipp", ".c", ".cc", ".cpp", ".cxx")
 INCLUDE = re.compile(r'^\s*#\s*include\s*([<"])([^>"]+)[>"]')

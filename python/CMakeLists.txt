@@ -1,0 +1,59 @@
+# The Python module `fathom` (docs/python.md): the _fathom extension (pybind11,
+# against fathom_sim) and the fathom/ package around it. Both land in
+# ${CMAKE_BINARY_DIR}/python/fathom/, so `PYTHONPATH=build/python` imports the
+# build tree's module; `cmake --install` puts the package where Debian's
+# /usr/bin/python3 looks (<prefix>/lib/python3/dist-packages for /usr,
+# <prefix>/lib/python3.X/dist-packages otherwise, e.g. /usr/local).
+# Needs Debian's pybind11-dev, python3-dev and python3-numpy (scripts/setup.sh);
+# without them the rest of fathom builds and this folder is skipped.
+set(Python_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "the Python the module is built for (Debian's)")
+find_package(Python 3 COMPONENTS Interpreter Development.Module QUIET)
+if(NOT Python_FOUND)
+  message(STATUS "python3-dev not found: the Python module is not built (apt-get install python3-dev pybind11-dev python3-numpy)")
+  return()
+endif()
+set(PYBIND11_FINDPYTHON ON)
+find_package(pybind11 CONFIG QUIET)
+if(NOT pybind11_FOUND)
+  message(STATUS "pybind11 not found: the Python module is not built (apt-get install pybind11-dev)")
+  return()
+endif()
+execute_process(COMMAND ${Python_EXECUTABLE} -c "import numpy" RESULT_VARIABLE FATHOM_NUMPY_MISSING OUTPUT_QUIET ERROR_QUIET)
+if(FATHOM_NUMPY_MISSING)
+  message(STATUS "numpy not importable by ${Python_EXECUTABLE}: the Python module is built but its tests are skipped (apt-get install python3-numpy)")
+endif()
+
+set(FATHOM_PY_DIR "${CMAKE_BINARY_DIR}/python/fathom")
+pybind11_add_module(_fathom src/module.cc)
+fathom_layer(_fathom python PRIVATE)
+target_link_libraries(_fathom PRIVATE fathom_sim Threads::Threads)
+target_compile_options(_fathom PRIVATE -Wall -Wextra)
+set_target_properties(_fathom PROPERTIES LIBRARY_OUTPUT_DIRECTORY "${FATHOM_PY_DIR}")
+add_dependencies(_fathom ${FATHOM_PLUGINS})
+
+# The pure-Python part, copied next to the extension at build time.
+file(GLOB FATHOM_PY_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/fathom/*.py")
+set(FATHOM_PY_COPIES "")
+foreach(src IN LISTS FATHOM_PY_SOURCES)
+  get_filename_component(name "${src}" NAME)
+  add_custom_command(OUTPUT "${FATHOM_PY_DIR}/${name}" COMMAND ${CMAKE_COMMAND} -E copy_if_different "${src}" "${FATHOM_PY_DIR}/${name}"
+                     DEPENDS "${src}" VERBATIM)
+  list(APPEND FATHOM_PY_COPIES "${FATHOM_PY_DIR}/${name}")
+endforeach()
+add_custom_target(fathom_python ALL DEPENDS ${FATHOM_PY_COPIES} _fathom)
+
+if(CMAKE_INSTALL_PREFIX STREQUAL "/usr")
+  set(FATHOM_PY_INSTALL_DIR "lib/python3/dist-packages")
+else()
+  set(FATHOM_PY_INSTALL_DIR "lib/python${Python_VERSION_MAJOR}.${Python_VERSION_MINOR}/dist-packages")
+endif()
+install(TARGETS _fathom LIBRARY DESTINATION "${FATHOM_PY_INSTALL_DIR}/fathom")
+install(FILES ${FATHOM_PY_SOURCES} DESTINATION "${FATHOM_PY_INSTALL_DIR}/fathom")
+
+if(FATHOM_BUILD_TESTS AND NOT FATHOM_NUMPY_MISSING)
+  add_test(NAME python_module
+           COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider "${CMAKE_CURRENT_SOURCE_DIR}/tests"
+           WORKING_DIRECTORY "${CMAKE_SOURCE_DIR}")
+  set_tests_properties(python_module PROPERTIES ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;FATHOM_SOURCE_DIR=${CMAKE_SOURCE_DIR}"
+                       TIMEOUT 600)
+endif()

@@ -1,0 +1,696 @@
+// _fathom: the C++ half of the Python module `fathom` (python/fathom/ is the
+// Python half, docs/python.md the manual). Two classes:
+//
+//   World      one running state of a compiled world (sim/simulation.h), with
+//              Python-side ideal controllers (set_wrench / set_thrust, through
+//              the engine's external commands) and Python controllers called in
+//              the controllers phase of the step (the engine's controller hook).
+//   VecEnv     N running states of one compiled model (or of per-env models when
+//              values are randomized), stepped in C++ across threads with the
+//              GIL released; observations and actions are numpy views of
+//              buffers this object owns (zero-copy, no per-step allocation).
+//
+// Errors: InputError (bad world, override, argument) -> fathom.InputError (a
+// ValueError), DivergedError -> fathom.DivergedError, PluginRuntimeError ->
+// fathom.PluginError (both RuntimeError). Messages are the CLI's, file:line first.
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <fathom/marine/names.h>
+#include <fathom/signals.h>
+
+#include <algorithm>
+#include <array>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <condition_variable>
+#include <cstring>
+#include <functional>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "sim/error.h"
+#include "sim/model.h"
+#include "sim/plugin_loader.h"
+#include "sim/simulation.h"
+#include "sim/world_loader.h"
+
+namespace py = pybind11;
+
+namespace fathom {
+namespace {
+
+using Overrides = std::vector<std::pair<std::string, std::string>>;
+
+// One loader for the process: it caches the dlopened libraries; compiled
+// models keep their libraries alive on their own. Guarded: VecEnv compiles
+// per-env models from worker threads.
+std::mutex& LoaderMutex() {
+  static std::mutex m;
+  return m;
+}
+PluginLoader& Loader() {
+  static PluginLoader loader;
+  return loader;
+}
+
+WorldSpec LoadSpec(const std::string& path, const Overrides& overrides, const py::object& seed,
+                   const py::object& duration) {
+  std::vector<SetOverride> sets;
+  for (const auto& [k, v] : overrides) sets.push_back({k, v});
+  WorldSpec spec = LoadWorldFile(path, sets);
+  if (!seed.is_none()) spec.seed = seed.cast<uint64_t>();
+  if (!duration.is_none()) {
+    const double d = duration.cast<double>();
+    if (!(d > 0) || !std::isfinite(d)) throw InputError("duration: expected a number of seconds > 0, got " + std::to_string(d));
+    spec.duration = d;
+  }
+  return spec;
+}
+
+std::shared_ptr<const Model> CompileLocked(const WorldSpec& spec) {
+  std::lock_guard<std::mutex> lock(LoaderMutex());
+  return Model::Compile(spec, &Loader());
+}
+
+// DOF words of dofs="..." (sim/model.cc's table), to wrench indices X Y Z K M N.
+int DofIndex(const std::string& d) {
+  static const std::map<std::string, int> kMap = {
+      {"x", 0},     {"u", 0}, {"surge", 0}, {"X", 0}, {"y", 1},   {"v", 1}, {"sway", 1},    {"Y", 1},
+      {"z", 2},     {"w", 2}, {"heave", 2}, {"depth", 2}, {"Z", 2}, {"roll", 3}, {"p", 3},  {"K", 3},
+      {"pitch", 4}, {"q", 4}, {"M", 4},     {"yaw", 5}, {"r", 5}, {"heading", 5}, {"N", 5}};
+  auto it = kMap.find(d);
+  return it == kMap.end() ? -1 : it->second;
+}
+
+// None = all six; a string "u v yaw"; or a sequence of words or indices.
+std::array<bool, 6> ParseDofs(const py::object& dofs) {
+  std::array<bool, 6> owned{};
+  if (dofs.is_none()) {
+    owned.fill(true);
+    return owned;
+  }
+  std::vector<py::object> items;
+  if (py::isinstance<py::str>(dofs)) {
+    std::string s = dofs.cast<std::string>(), tok;
+    for (char& c : s)
+      if (c == ',') c = ' ';
+    size_t i = 0;
+    while (i < s.size()) {
+      while (i < s.size() && s[i] == ' ') ++i;
+      size_t j = i;
+      while (j < s.size() && s[j] != ' ') ++j;
+      if (j > i) items.push_back(py::str(s.substr(i, j - i)));
+      i = j;
+    }
+  } else {
+    for (py::handle h : dofs) items.push_back(py::reinterpret_borrow<py::object>(h));
+  }
+  for (const py::object& o : items) {
+    if (py::isinstance<py::str>(o)) {
+      const std::string w = o.cast<std::string>();
+      if (w == "all") {
+        owned.fill(true);
+        continue;
+      }
+      const int k = DofIndex(w);
+      if (k < 0)
+        throw InputError("unknown DOF '" + w + "': expected u v w p q r, x y z roll pitch yaw, X Y Z K M N, "
+                         "surge sway heave depth heading, or all");
+      owned[static_cast<size_t>(k)] = true;
+    } else {
+      const int k = o.cast<int>();
+      if (k < 0 || k > 5) throw InputError("DOF index " + std::to_string(k) + " out of range 0..5");
+      owned[static_cast<size_t>(k)] = true;
+    }
+  }
+  return owned;
+}
+
+py::array_t<double> Copy(const double* p, py::ssize_t n) {
+  py::array_t<double> a(n);
+  std::memcpy(a.mutable_data(), p, sizeof(double) * static_cast<size_t>(n));
+  return a;
+}
+
+// A contiguous float64 view of `o` with exactly `n` elements (a copy only when
+// `o` is not already one).
+py::array_t<double, py::array::c_style | py::array::forcecast> Vector(const py::object& o, py::ssize_t n,
+                                                                      const std::string& what) {
+  auto a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(o);
+  if (!a) throw InputError(what + ": expected a sequence of " + std::to_string(n) + " numbers");
+  if (a.size() != n)
+    throw InputError(what + ": expected " + std::to_string(n) + " values, got " + std::to_string(a.size()));
+  return a;
+}
+
+// ---------------------------------------------------------------- World
+
+struct PyController {
+  py::object obj;
+  int vehicle = 0;
+  std::array<bool, 6> owned{};
+  uint64_t period = 1;
+  bool has_reset = false;
+};
+
+class World {
+ public:
+  World(const std::string& path, const py::object& seed, const Overrides& overrides, const py::object& duration) {
+    const WorldSpec spec = LoadSpec(path, overrides, seed, duration);
+    sim_ = std::make_unique<Simulation>(CompileLocked(spec), spec.seed);
+    Init();
+  }
+  explicit World(std::unique_ptr<Simulation> sim) : sim_(std::move(sim)) { Init(); }
+
+  Simulation& sim() { return *sim_; }
+  const Simulation& sim() const { return *sim_; }
+
+  int Vehicle(const py::object& v) const {
+    if (py::isinstance<py::int_>(v)) {
+      const int i = v.cast<int>();
+      if (i < 0 || i >= sim_->num_vehicles()) throw py::index_error("vehicle index " + std::to_string(i) + " out of range");
+      return i;
+    }
+    const std::string name = v.cast<std::string>();
+    std::string names;
+    for (int i = 0; i < sim_->num_vehicles(); ++i) {
+      if (sim_->vehicle_name(i) == name) return i;
+      names += (i ? ", '" : "'") + sim_->vehicle_name(i) + "'";
+    }
+    throw py::key_error("no vehicle '" + name + "' in world " + sim_->spec().name + " (vehicles: " + names + ")");
+  }
+
+  bool Step(uint64_t n) {
+    bool more = true;
+    if (controllers_.empty()) {
+      py::gil_scoped_release release;
+      for (uint64_t i = 0; i < n && more; ++i) more = sim_->Step();
+    } else {
+      for (uint64_t i = 0; i < n && more; ++i) more = sim_->Step();
+    }
+    return more && sim_->step_count() <= sim_->total_steps();
+  }
+
+  // Steps for `duration` seconds (to the world's end when None); returns the steps taken.
+  uint64_t Run(const py::object& duration) {
+    const uint64_t first = sim_->step_count();
+    uint64_t n = sim_->total_steps() + 1;
+    if (!duration.is_none()) {
+      const double d = duration.cast<double>();
+      if (!(d >= 0)) throw InputError("run: duration must be >= 0 s");
+      n = static_cast<uint64_t>(std::llround(d / sim_->spec().step));
+    }
+    Step(n);
+    return sim_->step_count() - first;
+  }
+
+  void Reset(const py::object& seed) {
+    if (seed.is_none())
+      sim_->Reset();
+    else
+      sim_->Reset(seed.cast<uint64_t>());
+    for (PyController& c : controllers_)
+      if (c.has_reset) c.obj.attr("reset")();
+  }
+
+  std::unique_ptr<World> Clone() const {
+    auto w = std::make_unique<World>(sim_->Clone());
+    w->owned_ = owned_;
+    w->tau_ = tau_;
+    py::object deepcopy = py::module_::import("copy").attr("deepcopy");
+    for (const PyController& c : controllers_) {
+      PyController d = c;
+      d.obj = deepcopy(c.obj);
+      w->controllers_.push_back(d);
+    }
+    w->InstallHook();
+    return w;
+  }
+
+  py::bytes SaveState() const {
+    const std::vector<unsigned char> b = sim_->SaveState();
+    return py::bytes(reinterpret_cast<const char*>(b.data()), b.size());
+  }
+  void RestoreState(const py::bytes& b) {
+    const std::string s = b;
+    sim_->RestoreState(std::vector<unsigned char>(s.begin(), s.end()));
+  }
+
+  py::array_t<double> State(const py::object& v) const {
+    py::array_t<double> a(FATHOM_STATE_SIZE);
+    sim_->CurrentState(Vehicle(v), a.mutable_data());
+    return a;
+  }
+
+  py::array_t<double> Signal(const py::object& v, const std::string& name) const {
+    const int i = Vehicle(v);
+    const double* p = sim_->signal(i, name);
+    if (!p) throw py::key_error("vehicle '" + sim_->vehicle_name(i) + "' has no bus signal '" + name + "'");
+    return Copy(p, sim_->signal_size(i, name));
+  }
+
+  void SetWrench(const py::object& v, const py::object& tau, const py::object& dofs) {
+    const int i = Vehicle(v);
+    const std::array<bool, 6> own = ParseDofs(dofs);
+    auto a = Vector(tau, 6, "set_wrench: tau");
+    for (int k = 0; k < 6; ++k)
+      if (own[k]) {
+        if (!std::isfinite(a.data()[k])) throw InputError("set_wrench: tau[" + std::to_string(k) + "] is not finite");
+        owned_[i][k] = true;
+        tau_[i][k] = a.data()[k];
+      }
+    Push(i);
+  }
+
+  void SetThrust(const py::object& v, const py::object& f) {
+    const int i = Vehicle(v);
+    const int n = sim_->signal_size(i, "thruster_cmd");
+    if (n <= 0)
+      throw InputError("set_thrust: vehicle '" + sim_->vehicle_name(i) +
+                       "' has no thrusters (no \"thruster_cmd\" signal: add <plugin file=\"thrusters\"/>)");
+    auto a = Vector(f, n, "set_thrust: commands");
+    sim_->SetExternalThrust(i, a.data(), n);
+  }
+
+  void Release(const py::object& v) {
+    const int i = Vehicle(v);
+    owned_[i].fill(false);
+    sim_->ClearExternal(i);
+  }
+
+  void AddController(const py::object& obj, const py::object& vehicle, const py::object& dofs, double rate) {
+    PyController c;
+    c.obj = obj;
+    c.vehicle = Vehicle(vehicle);
+    c.owned = ParseDofs(dofs);
+    c.period = 1;
+    if (rate > 0) c.period = std::max<uint64_t>(1, static_cast<uint64_t>(std::llround(1.0 / (rate * sim_->spec().step))));
+    c.has_reset = py::hasattr(obj, "reset");
+    for (const PyController& o : controllers_)
+      if (o.vehicle == c.vehicle)
+        for (int k = 0; k < 6; ++k)
+          if (o.owned[k] && c.owned[k])
+            throw InputError("controller " + std::string(py::repr(obj)) + ": DOF " + marine::kWrenchNames[k] +
+                             " of vehicle '" + sim_->vehicle_name(c.vehicle) + "' is owned by another Python controller");
+    controllers_.push_back(c);
+    InstallHook();
+  }
+
+  py::dict Metrics() const {
+    py::dict d;
+    for (const auto& [scope, plugins] : sim_->metrics()) {
+      py::dict pd;
+      for (const auto& [plugin, values] : plugins) {
+        py::dict vd;
+        for (const auto& [name, value] : values) vd[py::str(name)] = value;
+        pd[py::str(plugin)] = vd;
+      }
+      d[py::str(scope)] = pd;
+    }
+    return d;
+  }
+
+ private:
+  void Init() {
+    owned_.assign(static_cast<size_t>(sim_->num_vehicles()), {});
+    tau_.assign(static_cast<size_t>(sim_->num_vehicles()), {});
+  }
+  void Push(int i) {
+    bool own[6];
+    for (int k = 0; k < 6; ++k) own[k] = owned_[i][k];
+    sim_->SetExternalWrench(i, own, tau_[i].data());
+  }
+  void InstallHook() {
+    if (controllers_.empty()) {
+      sim_->SetControllerHook({});
+      return;
+    }
+    sim_->SetControllerHook([this](double t, uint64_t step) { RunControllers(t, step); });
+  }
+  // In the controllers phase (GIL held: World::Step keeps it when there are controllers).
+  void RunControllers(double t, uint64_t step) {
+    const double dt = sim_->spec().step;
+    for (PyController& c : controllers_) {
+      if (step % c.period != 0) continue;
+      const int i = c.vehicle;
+      py::array_t<double> state = Copy(sim_->signal(i, FATHOM_SIG_STATE_MEAS), FATHOM_STATE_SIZE);
+      py::array_t<double> ref = Copy(sim_->signal(i, FATHOM_SIG_REF), FATHOM_STATE_SIZE);
+      py::object out = c.obj.attr("compute")(state, ref, t, dt * static_cast<double>(c.period));
+      auto a = Vector(out, 6, std::string(py::repr(c.obj)) + ".compute() result");
+      for (int k = 0; k < 6; ++k)
+        if (c.owned[k]) {
+          owned_[i][k] = true;
+          tau_[i][k] = a.data()[k];
+        }
+      Push(i);
+    }
+  }
+
+  std::unique_ptr<Simulation> sim_;
+  std::vector<std::array<bool, 6>> owned_;
+  std::vector<std::array<double, 6>> tau_;
+  std::vector<PyController> controllers_;
+};
+
+// ---------------------------------------------------------------- thread pool
+
+// Runs fn(chunk) for chunk = 0..T-1, chunk 0 on the calling thread, the others
+// on persistent workers; returns when all are done.
+class Pool {
+ public:
+  explicit Pool(int threads) {
+    for (int t = 1; t < threads; ++t) workers_.emplace_back([this, t] { Work(t); });
+  }
+  ~Pool() {
+    {
+      std::lock_guard<std::mutex> l(m_);
+      stop_ = true;
+      ++generation_;
+    }
+    cv_.notify_all();
+    for (auto& w : workers_) w.join();
+  }
+  int size() const { return static_cast<int>(workers_.size()) + 1; }
+  void Run(const std::function<void(int)>& fn) {
+    if (workers_.empty()) {
+      fn(0);
+      return;
+    }
+    {
+      std::lock_guard<std::mutex> l(m_);
+      fn_ = &fn;
+      pending_ = static_cast<int>(workers_.size());
+      ++generation_;
+    }
+    cv_.notify_all();
+    fn(0);
+    std::unique_lock<std::mutex> l(m_);
+    done_.wait(l, [this] { return pending_ == 0; });
+    fn_ = nullptr;
+  }
+
+ private:
+  void Work(int t) {
+    uint64_t seen = 0;
+    for (;;) {
+      const std::function<void(int)>* fn;
+      {
+        std::unique_lock<std::mutex> l(m_);
+        cv_.wait(l, [&] { return generation_ != seen; });
+        seen = generation_;
+        if (stop_) return;
+        fn = fn_;
+      }
+      (*fn)(t);
+      std::lock_guard<std::mutex> l(m_);
+      if (--pending_ == 0) done_.notify_one();
+    }
+  }
+  std::vector<std::thread> workers_;
+  std::mutex m_;
+  std::condition_variable cv_, done_;
+  const std::function<void(int)>* fn_ = nullptr;
+  int pending_ = 0;
+  uint64_t generation_ = 0;
+  bool stop_ = false;
+};
+
+// ---------------------------------------------------------------- VecEnv
+
+// N running states; every env's vehicle `vehicle` is driven by the actions
+// (mode "wrench": 6 per env for the claimed DOFs, "thrust": one per thruster,
+// "none": no actions), `period` physics steps per step().
+class VecEnv {
+ public:
+  VecEnv(const std::string& path, const Overrides& overrides, int num_envs, const std::string& vehicle,
+         const std::string& action, const py::object& dofs, double control_rate, int threads, bool measured)
+      : path_(path), overrides_(overrides), n_(num_envs), measured_(measured) {
+    if (num_envs < 1) throw InputError("num_envs: expected >= 1, got " + std::to_string(num_envs));
+    const WorldSpec spec = LoadSpec(path, overrides, py::none(), py::none());
+    base_ = CompileLocked(spec);
+    dt_ = spec.step;
+    sims_.resize(static_cast<size_t>(n_));
+    models_.assign(static_cast<size_t>(n_), base_);
+    sims_[0] = std::make_unique<Simulation>(base_, spec.seed);
+    vehicle_ = -1;
+    for (int i = 0; i < sims_[0]->num_vehicles(); ++i)
+      if (vehicle.empty() ? i == 0 : sims_[0]->vehicle_name(i) == vehicle) vehicle_ = i;
+    if (vehicle_ < 0) throw InputError(path + ": no vehicle '" + vehicle + "'");
+    owned_ = ParseDofs(dofs);
+    if (action == "wrench") {
+      action_dim_ = 6;
+    } else if (action == "thrust") {
+      action_dim_ = sims_[0]->signal_size(vehicle_, "thruster_cmd");
+      if (action_dim_ <= 0)
+        throw InputError(path + ": action \"thrust\" needs thrusters on vehicle '" + sims_[0]->vehicle_name(vehicle_) +
+                         "' (<plugin file=\"thrusters\"/>)");
+    } else if (action == "none") {
+      action_dim_ = 0;
+    } else {
+      throw InputError("action: expected \"wrench\", \"thrust\" or \"none\", got \"" + action + "\"");
+    }
+    thrust_ = action == "thrust";
+    period_ = control_rate > 0 ? std::max<uint64_t>(1, static_cast<uint64_t>(std::llround(1.0 / (control_rate * dt_)))) : 1;
+    {
+      py::gil_scoped_release release;
+      for (int i = 1; i < n_; ++i) sims_[static_cast<size_t>(i)] = std::make_unique<Simulation>(base_, spec.seed);
+    }
+    const int hw = std::max(1u, std::thread::hardware_concurrency());
+    const int t = threads > 0 ? threads : hw;
+    pool_ = std::make_unique<Pool>(std::max(1, std::min(t, n_)));
+    obs_.assign(static_cast<size_t>(n_) * FATHOM_STATE_SIZE, 0.0);
+    actions_.assign(static_cast<size_t>(n_) * static_cast<size_t>(std::max(action_dim_, 1)), 0.0);
+    time_.assign(static_cast<size_t>(n_), 0.0);
+    failed_.assign(static_cast<size_t>(n_), 0);
+    errors_.assign(static_cast<size_t>(n_), std::string());
+    for (int i = 0; i < n_; ++i) Observe(i);
+  }
+
+  int num_envs() const { return n_; }
+  int action_dim() const { return action_dim_; }
+  int threads() const { return pool_->size(); }
+  uint64_t period() const { return period_; }
+  double dt() const { return dt_; }
+  Simulation& sim(int i) { return *sims_.at(static_cast<size_t>(i)); }
+
+  // Resets the envs in `which` to `seeds` (one per env in `which`); an env
+  // with a non-empty override list gets its own model compiled with the base
+  // overrides then those, an env with none the shared model.
+  void Reset(const std::vector<int>& which, const std::vector<uint64_t>& seeds, const std::vector<Overrides>& per_env) {
+    if (seeds.size() != which.size() || (!per_env.empty() && per_env.size() != which.size()))
+      throw InputError("reset: one seed (and one override list) per env");
+    for (int i : which)
+      if (i < 0 || i >= n_) throw py::index_error("env " + std::to_string(i) + " out of range");
+    std::vector<std::string> errors(which.size());
+    {
+      py::gil_scoped_release release;
+      const int T = pool_->size();
+      pool_->Run([&](int t) {
+        for (size_t k = static_cast<size_t>(t); k < which.size(); k += static_cast<size_t>(T)) {
+          const size_t i = static_cast<size_t>(which[k]);
+          try {
+            const Overrides* extra = per_env.empty() ? nullptr : &per_env[k];
+            if (extra && !extra->empty()) {
+              Overrides all = overrides_;
+              all.insert(all.end(), extra->begin(), extra->end());
+              std::vector<SetOverride> sets;
+              for (const auto& [p, v] : all) sets.push_back({p, v});
+              WorldSpec spec = LoadWorldFile(path_, sets);
+              models_[i] = CompileLocked(spec);
+              sims_[i] = std::make_unique<Simulation>(models_[i], seeds[k]);
+            } else if (models_[i] != base_) {
+              models_[i] = base_;
+              sims_[i] = std::make_unique<Simulation>(base_, seeds[k]);
+            } else {
+              sims_[i]->Reset(seeds[k]);
+            }
+            failed_[i] = 0;
+            errors_[i].clear();
+            Observe(static_cast<int>(i));
+          } catch (const std::exception& e) {
+            errors[k] = e.what();
+          }
+        }
+      });
+    }
+    for (size_t k = 0; k < which.size(); ++k)
+      if (!errors[k].empty()) throw InputError("env " + std::to_string(which[k]) + ": " + errors[k]);
+  }
+
+  // One control step of every env: the actions (actions_ buffer) held for
+  // `period` physics steps. An env that diverges or whose plugin fails stops
+  // there, with failed() set and its message in error(i).
+  void Step() {
+    py::gil_scoped_release release;
+    const int T = pool_->size();
+    pool_->Run([&](int t) {
+      const int lo = static_cast<int>(static_cast<int64_t>(n_) * t / T);
+      const int hi = static_cast<int>(static_cast<int64_t>(n_) * (t + 1) / T);
+      for (int i = lo; i < hi; ++i) StepOne(i);
+    });
+  }
+
+  double* obs() { return obs_.data(); }
+  double* actions() { return actions_.data(); }
+  double* times() { return time_.data(); }
+  unsigned char* failed() { return failed_.data(); }
+  const std::string& error(int i) const { return errors_.at(static_cast<size_t>(i)); }
+
+ private:
+  void StepOne(int i) {
+    Simulation& s = *sims_[static_cast<size_t>(i)];
+    if (failed_[static_cast<size_t>(i)]) return;
+    const double* a = actions_.data() + static_cast<size_t>(i) * static_cast<size_t>(std::max(action_dim_, 1));
+    try {
+      if (action_dim_ > 0) {
+        if (thrust_) {
+          s.SetExternalThrust(vehicle_, a, action_dim_);
+        } else {
+          bool own[6];
+          std::copy(owned_.begin(), owned_.end(), own);
+          s.SetExternalWrench(vehicle_, own, a);
+        }
+      }
+      for (uint64_t k = 0; k < period_; ++k)
+        if (!s.Step()) {
+          failed_[static_cast<size_t>(i)] = 2;  // the world's duration reached
+          errors_[static_cast<size_t>(i)] = "the world's duration was reached";
+          break;
+        }
+    } catch (const std::exception& e) {
+      failed_[static_cast<size_t>(i)] = 1;
+      errors_[static_cast<size_t>(i)] = e.what();
+    }
+    Observe(i);
+  }
+  void Observe(int i) {
+    Simulation& s = *sims_[static_cast<size_t>(i)];
+    double* o = obs_.data() + static_cast<size_t>(i) * FATHOM_STATE_SIZE;
+    if (measured_)
+      std::memcpy(o, s.signal(vehicle_, FATHOM_SIG_STATE_MEAS), sizeof(double) * FATHOM_STATE_SIZE);
+    else
+      s.CurrentState(vehicle_, o);
+    time_[static_cast<size_t>(i)] = s.time();
+  }
+
+  std::string path_;
+  Overrides overrides_;
+  int n_;
+  bool measured_;
+  std::shared_ptr<const Model> base_;
+  std::vector<std::shared_ptr<const Model>> models_;
+  std::vector<std::unique_ptr<Simulation>> sims_;
+  int vehicle_ = 0;
+  std::array<bool, 6> owned_{};
+  int action_dim_ = 6;
+  bool thrust_ = false;
+  uint64_t period_ = 1;
+  double dt_ = 0.001;
+  std::unique_ptr<Pool> pool_;
+  std::vector<double> obs_, actions_, time_;
+  std::vector<unsigned char> failed_;
+  std::vector<std::string> errors_;
+};
+
+// A numpy view of a buffer owned by `owner` (kept alive by the array).
+template <class T>
+py::array View(T* data, std::vector<py::ssize_t> shape, py::handle owner, bool writeable) {
+  py::array a(py::dtype::of<T>(), shape, data, owner);
+  if (!writeable) a.attr("setflags")(py::arg("write") = false);
+  return a;
+}
+
+}  // namespace
+}  // namespace fathom
+
+PYBIND11_MODULE(_fathom, m) {
+  using namespace fathom;
+  m.doc() = "fathom's C++ core (use the `fathom` package)";
+  py::register_exception<InputError>(m, "InputError", PyExc_ValueError);
+  py::register_exception<DivergedError>(m, "DivergedError", PyExc_RuntimeError);
+  py::register_exception<PluginRuntimeError>(m, "PluginError", PyExc_RuntimeError);
+  {
+    py::list names, wrench;
+    for (const char* n : marine::kStateNames) names.append(n);
+    for (const char* n : marine::kWrenchNames) wrench.append(n);
+    m.attr("STATE_NAMES") = py::tuple(names);
+    m.attr("WRENCH_NAMES") = py::tuple(wrench);
+  }
+
+  py::class_<World>(m, "World")
+      .def(py::init<const std::string&, const py::object&, const Overrides&, const py::object&>(), py::arg("path"),
+           py::arg("seed") = py::none(), py::arg("overrides") = Overrides{}, py::arg("duration") = py::none())
+      .def("step", &World::Step, py::arg("n") = 1)
+      .def("run", &World::Run, py::arg("duration") = py::none())
+      .def("reset", &World::Reset, py::arg("seed") = py::none())
+      .def("clone", &World::Clone)
+      .def("save_state", &World::SaveState)
+      .def("restore_state", &World::RestoreState, py::arg("state"))
+      .def("state", &World::State, py::arg("vehicle") = 0)
+      .def("signal", &World::Signal, py::arg("vehicle"), py::arg("name"))
+      .def("set_wrench", &World::SetWrench, py::arg("vehicle"), py::arg("tau"), py::arg("dofs") = py::none())
+      .def("set_thrust", &World::SetThrust, py::arg("vehicle"), py::arg("commands"))
+      .def("release", &World::Release, py::arg("vehicle"))
+      .def("add_controller", &World::AddController, py::arg("controller"), py::arg("vehicle"), py::arg("dofs"),
+           py::arg("rate"))
+      .def("open_logs", [](World& w, const std::string& dir) { w.sim().OpenLogs(dir); }, py::arg("dir"))
+      .def("flush_logs", [](World& w) { w.sim().FlushLogs(); })
+      .def("log_columns", [](const World& w, const py::object& v) { return w.sim().log_columns(w.Vehicle(v)); },
+           py::arg("vehicle") = 0)
+      .def_property_readonly("metrics", &World::Metrics)
+      .def_property_readonly("time", [](const World& w) { return w.sim().time(); })
+      .def_property_readonly("step_count", [](const World& w) { return w.sim().step_count(); })
+      .def_property_readonly("total_steps", [](const World& w) { return w.sim().total_steps(); })
+      .def_property_readonly("dt", [](const World& w) { return w.sim().spec().step; })
+      .def_property_readonly("duration", [](const World& w) { return w.sim().spec().duration; })
+      .def_property_readonly("seed", [](const World& w) { return w.sim().seed(); })
+      .def_property_readonly("name", [](const World& w) { return w.sim().spec().name; })
+      .def_property_readonly("path", [](const World& w) { return w.sim().spec().path; })
+      .def_property_readonly("done", [](const World& w) { return w.sim().step_count() > w.sim().total_steps(); })
+      .def_property_readonly("vehicles", [](const World& w) {
+        std::vector<std::string> v;
+        for (int i = 0; i < w.sim().num_vehicles(); ++i) v.push_back(w.sim().vehicle_name(i));
+        return v;
+      });
+
+  py::class_<VecEnv>(m, "VecEnv")
+      .def(py::init<const std::string&, const Overrides&, int, const std::string&, const std::string&, const py::object&,
+                    double, int, bool>(),
+           py::arg("path"), py::arg("overrides"), py::arg("num_envs"), py::arg("vehicle"), py::arg("action"),
+           py::arg("dofs"), py::arg("control_rate"), py::arg("threads"), py::arg("measured"))
+      .def("reset", &VecEnv::Reset, py::arg("which"), py::arg("seeds"), py::arg("overrides") = std::vector<Overrides>{})
+      .def("step", &VecEnv::Step)
+      .def("error", &VecEnv::error)
+      .def("state_bytes", [](VecEnv& e, int i) {
+        const std::vector<unsigned char> b = e.sim(i).SaveState();
+        return py::bytes(reinterpret_cast<const char*>(b.data()), b.size());
+      })
+      .def_property_readonly("num_envs", &VecEnv::num_envs)
+      .def_property_readonly("action_dim", &VecEnv::action_dim)
+      .def_property_readonly("threads", &VecEnv::threads)
+      .def_property_readonly("period", &VecEnv::period)
+      .def_property_readonly("dt", &VecEnv::dt)
+      .def_property_readonly("obs", [](py::object self) {
+        VecEnv& e = self.cast<VecEnv&>();
+        return View(e.obs(), {e.num_envs(), FATHOM_STATE_SIZE}, self, false);
+      })
+      .def_property_readonly("actions", [](py::object self) {
+        VecEnv& e = self.cast<VecEnv&>();
+        return View(e.actions(), {e.num_envs(), std::max(e.action_dim(), 1)}, self, true);
+      })
+      .def_property_readonly("times", [](py::object self) {
+        VecEnv& e = self.cast<VecEnv&>();
+        return View(e.times(), {e.num_envs()}, self, false);
+      })
+      .def_property_readonly("failed", [](py::object self) {
+        VecEnv& e = self.cast<VecEnv&>();
+        return View(e.failed(), {e.num_envs()}, self, false);
+      });
+}
