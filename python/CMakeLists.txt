@@ -51,9 +51,14 @@ install(TARGETS _fathom LIBRARY DESTINATION "${FATHOM_PY_INSTALL_DIR}/fathom")
 install(FILES ${FATHOM_PY_SOURCES} DESTINATION "${FATHOM_PY_INSTALL_DIR}/fathom")
 
 if(FATHOM_BUILD_TESTS AND NOT FATHOM_NUMPY_MISSING)
-  add_test(NAME python_module
-           COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider "${CMAKE_CURRENT_SOURCE_DIR}/tests"
-           WORKING_DIRECTORY "${CMAKE_SOURCE_DIR}")
+  # pytest (Debian's python3-pytest) when importable, else the standard library's unittest.
+  execute_process(COMMAND ${Python_EXECUTABLE} -c "import pytest" RESULT_VARIABLE FATHOM_PYTEST_MISSING OUTPUT_QUIET ERROR_QUIET)
+  if(FATHOM_PYTEST_MISSING)
+    set(FATHOM_PY_TEST_CMD -m unittest discover -s "${CMAKE_CURRENT_SOURCE_DIR}/tests" -t "${CMAKE_CURRENT_SOURCE_DIR}/tests")
+  else()
+    set(FATHOM_PY_TEST_CMD -m pytest -q -p no:cacheprovider "${CMAKE_CURRENT_SOURCE_DIR}/tests")
+  endif()
+  add_test(NAME python_module COMMAND ${Python_EXECUTABLE} ${FATHOM_PY_TEST_CMD} WORKING_DIRECTORY "${CMAKE_SOURCE_DIR}")
   set_tests_properties(python_module PROPERTIES ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;FATHOM_SOURCE_DIR=${CMAKE_SOURCE_DIR}"
                        TIMEOUT 600)
 endif()
