@@ -57,6 +57,7 @@ add_library(fathom_sim STATIC
   sim/plugin_loader.cc
   sim/rigid_body.cc
   sim/simulation.cc
+  sim/energy_ledger.cc
   sim/vehicle_model.cc
   sim/world_loader.cc)
 fathom_layer(fathom_sim sim PUBLIC)  # "sim/..." for fathom_sim and what links it

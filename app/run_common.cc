@@ -25,6 +25,41 @@ namespace {
 
 namespace fs = std::filesystem;
 
+// The energy ledger (sim/energy_ledger.h), J.
+nlohmann::ordered_json EnergyJson(const EnergyLedger& e, const std::string& vehicle, double step) {
+  const auto num = [](double x) { return std::isfinite(x) ? nlohmann::ordered_json(x) : nlohmann::ordered_json(nullptr); };
+  double actuators = 0, disturbances = 0, damping = 0, conservative = 0;
+  nlohmann::ordered_json work = nlohmann::ordered_json::object();
+  for (size_t k = 0; k < e.sources().size(); ++k) {
+    const EnergyLedger::Source& s = e.sources()[k];
+    const double w = e.work(k);
+    if (k == 0 || w != 0.0) work[s.name] = num(w);
+    switch (s.role) {
+      case EnergyLedger::Role::kActuators: actuators += w; break;
+      case EnergyLedger::Role::kDamping: damping += w; break;
+      case EnergyLedger::Role::kConservative: conservative += w; break;
+      case EnergyLedger::Role::kDisturbance: disturbances += w; break;
+    }
+  }
+  nlohmann::ordered_json j;
+  j["kinetic_change"] = num(e.kinetic_change());
+  j["potential_change"] = num(e.potential_change());
+  j["actuator_work"] = num(actuators);
+  j["disturbance_work"] = num(disturbances);
+  j["hydrodynamic_dissipation"] = num(-damping);
+  j["restoring_work"] = num(conservative);
+  j["work"] = work;
+  j["mismatch"] = num(e.mismatch());
+  j["relative_mismatch"] = num(e.relative_mismatch());
+  j["scale"] = num(e.scale());
+  j["tolerance"] = EnergyLedger::kTolerance;
+  j["balanced"] = e.ok();
+  j["contact_steps"] = e.contact_steps();
+  const std::string warning = e.Warning(vehicle, step);
+  if (!warning.empty()) j["warning"] = warning;
+  return j;
+}
+
 void WriteSummary(const std::string& dir, const Simulation& sim, const RunStats& stats, const std::string& status,
                   const std::string& message) {
   nlohmann::ordered_json j;
@@ -36,6 +71,7 @@ void WriteSummary(const std::string& dir, const Simulation& sim, const RunStats&
   j["world"] = w.name;
   j["seed"] = w.seed;
   j["physics_step"] = w.step;
+  j["integrator"] = w.integrator == WorldSpec::Integrator::kRk4 ? "rk4" : "euler";
   j["simulated_seconds"] = stats.sim_time;
   j["wall_seconds"] = stats.wall_time;
   j["physics_steps"] = stats.steps;
@@ -58,6 +94,7 @@ void WriteSummary(const std::string& dir, const Simulation& sim, const RunStats&
         for (const auto& [name, value] : values)
           metrics[plugin][name] = std::isfinite(value) ? nlohmann::ordered_json(value) : nlohmann::ordered_json(nullptr);
     v["metrics"] = metrics;
+    v["energy"] = EnergyJson(sim.energy(i), sim.vehicle_name(i), w.step);
     vehicles[sim.vehicle_name(i)] = v;
   }
   j["vehicles"] = vehicles;

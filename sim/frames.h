@@ -37,6 +37,10 @@ inline Eigen::Matrix3d EnuFluFromNedFrd(const Eigen::Matrix3d& R_ned_frd) {
 Eigen::Matrix3d RotationFromRpy(double roll, double pitch, double yaw);
 // Inverse of RotationFromRpy; yaw and roll in (-pi, pi], pitch in [-pi/2, pi/2].
 Eigen::Vector3d RpyFromRotation(const Eigen::Matrix3d& R);
+// The rotation of a unit quaternion given as (w, x, y, z) (normalised here).
+inline Eigen::Matrix3d RotationFromQuaternion(const Eigen::Vector4d& wxyz) {
+  return Eigen::Quaterniond(wxyz[0], wxyz[1], wxyz[2], wxyz[3]).normalized().toRotationMatrix();
+}
 
 // Wrap an angle to (-pi, pi].
 double WrapAngle(double a);

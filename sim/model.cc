@@ -174,7 +174,8 @@ std::shared_ptr<const Model> Model::Compile(const WorldSpec& spec, PluginLoader*
   uint64_t h = Fnv1a(w.path);
   const auto mix = [&](const std::string& s) { h = Fnv1a(s + '\x1f', h); };
   char buf[64];
-  std::snprintf(buf, sizeof buf, "%.17g %.17g %llu", w.step, w.log_rate, static_cast<unsigned long long>(m->total_steps_));
+  std::snprintf(buf, sizeof buf, "%.17g %.17g %llu %d", w.step, w.log_rate,
+                static_cast<unsigned long long>(m->total_steps_), static_cast<int>(w.integrator));
   mix(buf);
   const auto mix_plugin = [&](const PluginModel& p) {
     mix(p.scope);

@@ -1,5 +1,6 @@
 #include "sim/plugin_host.h"
 
+#include <fathom/signals.h>
 #include <fathom/text.h>
 
 #include <cmath>
@@ -109,6 +110,13 @@ void PluginInstance::Step(double t, uint64_t step) {
     throw PluginRuntimeError(RuntimeMessage("failed at t=" + FormatTime(t) + " s"));
 }
 
+void PluginInstance::Evaluate(double t, uint64_t step, int stage) {
+  const double dt = model_.spec().step;
+  const fathom_stage_info info{t, static_cast<double>(step) * dt, dt, step, stage};
+  if (desc_->evaluate(self_, &info) != 0 || !errors_.empty())
+    throw PluginRuntimeError(RuntimeMessage("failed in a stage evaluation at t=" + FormatTime(t) + " s"));
+}
+
 void PluginInstance::Reset(uint64_t world_seed) {
   host_.seed = Model::InstanceSeed(world_seed, plugin_.scope);
   std::memset(wrench_out_, 0, sizeof wrench_out_);
@@ -194,6 +202,7 @@ double* PluginInstance::SignalCb(void* ctx, const char* name, int32_t size) {
     return nullptr;
   }
   double* p = bus->Get(n, size);
+  if (n == FATHOM_SIG_POTENTIAL && self->plugin_.vehicle >= 0) self->publishes_potential_ = true;
   if (!p)
     self->AddError(nullptr, 0,
                    "signal '" + n + "' has " + std::to_string(bus->Size(n)) + " elements, asked for " + std::to_string(size));

@@ -52,6 +52,17 @@ class PluginInstance {
   void Configure();
   // Throws PluginRuntimeError naming the plugin, the time and its errors.
   void Step(double t, uint64_t step);
+  // The stage evaluation of an environment plugin (plugin ABI v3): the
+  // intermediate state of step `step` at time t is on the bus. Throws
+  // PluginRuntimeError.
+  void Evaluate(double t, uint64_t step, int stage);
+  // Evaluated at every stage: an environment plugin with `evaluate` that runs
+  // every step. Otherwise its contribution is held over the step.
+  bool evaluated_at_stages() const { return desc_->evaluate != nullptr && plugin_.period == 1; }
+  // It asked for the bus signal "potential_energy": its force derives from
+  // that potential (the energy ledger counts the potential's change instead
+  // of its work).
+  bool publishes_potential() const { return publishes_potential_; }
   // Back to right after Configure, with the per-instance seed of `world_seed`.
   // Throws PluginRuntimeError.
   void Reset(uint64_t world_seed);
@@ -93,6 +104,7 @@ class PluginInstance {
   fathom_host host_;
   void* self_ = nullptr;
   double wrench_out_[6] = {0, 0, 0, 0, 0, 0};  // controllers: the held output (running state)
+  bool publishes_potential_ = false;
   std::map<int, std::vector<double>> mesh_buffers_;
   std::vector<std::string> errors_;
   std::vector<std::string> error_prefixes_;

@@ -118,6 +118,13 @@ std::shared_ptr<const PluginLibrary> PluginLoader::Load(const std::string& path)
               "changes (an empty one if nothing), and Reset() becomes Reset(uint64_t seed) (often not needed any "
               "more); a C plugin implements reset(self, seed), state_size, save_state and load_state "
               "(<fathom/plugin.h>, docs/plugin-guide.md)";
+  } else if (d->abi_version == 2u) {
+    problem = "it was built for plugin ABI version 2, this fathom speaks version " +
+              std::to_string(FATHOM_ABI_VERSION) +
+              ": version 3 adds the stage evaluation environment plugins give the 4th-order integrator "
+              "(`evaluate`, optional). Rebuild it against this fathom's SDK: a C++ plugin needs no source change "
+              "(an environment plugin may add `void Evaluate(const fathom::StageInfo&) const`); a C plugin sets "
+              "`evaluate` to NULL or implements it (<fathom/plugin.h>, docs/plugin-guide.md)";
   } else if (d->abi_version != FATHOM_ABI_VERSION) {
     problem = "it was built for plugin ABI version " + std::to_string(d->abi_version) + ", this fathom speaks version " +
               std::to_string(FATHOM_ABI_VERSION) + ": rebuild it against this fathom's SDK";
@@ -131,6 +138,9 @@ std::shared_ptr<const PluginLibrary> PluginLoader::Load(const std::string& path)
               "save_state, load_state and destroy are required)";
   } else if (d->kind < FATHOM_KIND_SENSOR || d->kind > FATHOM_KIND_ENVIRONMENT) {
     problem = "it declares an unknown kind " + std::to_string(d->kind);
+  } else if (d->evaluate && d->kind != FATHOM_KIND_ENVIRONMENT) {
+    problem = "it has a stage evaluation (`evaluate`) but is not an environment plugin: only the environment is "
+              "evaluated at the integrator's intermediate states";
   }
   if (!problem.empty()) throw InputError(path + ": plugin refused: " + problem);
   lib->desc = d;

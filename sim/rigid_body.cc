@@ -173,21 +173,42 @@ Eigen::Matrix3d RigidBody::AttitudeNed() const {
   return frames::NedFrdFromEnuFlu(T_w_base.linear());
 }
 
-void RigidBody::ReadState(double s[12]) const {
+void RigidBody::ReadPose(Eigen::Vector3d* p_ned, Eigen::Matrix3d* R_ned_frd, Vector6d* nu) const {
   const Eigen::Isometry3d T_w_com = Eg(body_->getWorldTransform());
   const Eigen::Isometry3d T_w_base = T_w_com * T_com_base_;
-  const Eigen::Matrix3d R_ned_frd = frames::NedFrdFromEnuFlu(T_w_base.linear());
-  const Eigen::Vector3d p_ned = frames::EnuToNed(T_w_base.translation());
-  const Eigen::Vector3d rpy = frames::RpyFromRotation(R_ned_frd);
+  *R_ned_frd = frames::NedFrdFromEnuFlu(T_w_base.linear());
+  *p_ned = frames::EnuToNed(T_w_base.translation());
   const Eigen::Vector3d w_enu = Eg(body_->getAngularVelocity());
   const Eigen::Vector3d v_com_enu = Eg(body_->getLinearVelocity());
-  const Eigen::Vector3d w_frd = R_ned_frd.transpose() * frames::EnuToNed(w_enu);
-  const Eigen::Vector3d v_frd = R_ned_frd.transpose() * frames::EnuToNed(v_com_enu) - w_frd.cross(r_g_frd_);
+  const Eigen::Vector3d w_frd = R_ned_frd->transpose() * frames::EnuToNed(w_enu);
+  nu->head<3>() = R_ned_frd->transpose() * frames::EnuToNed(v_com_enu) - w_frd.cross(r_g_frd_);
+  nu->tail<3>() = w_frd;
+}
+
+void RigidBody::WritePose(const Eigen::Vector3d& p_ned, const Eigen::Matrix3d& R_ned_frd, const Vector6d& nu) {
+  Eigen::Isometry3d T_w_base = Eigen::Isometry3d::Identity();
+  T_w_base.linear() = frames::EnuFluFromNedFrd(R_ned_frd);
+  T_w_base.translation() = frames::NedToEnu(p_ned);
+  // setCenterOfMassTransform also refreshes the world inertia.
+  body_->setCenterOfMassTransform(Bt(Eigen::Isometry3d(T_w_base * T_com_base_.inverse())));
+  const Eigen::Vector3d v = nu.head<3>(), w = nu.tail<3>();
+  body_->setLinearVelocity(Bt(frames::NedToEnu(R_ned_frd * (v + w.cross(r_g_frd_)))));
+  body_->setAngularVelocity(Bt(frames::NedToEnu(R_ned_frd * w)));
+  body_->setInterpolationLinearVelocity(body_->getLinearVelocity());
+  body_->setInterpolationAngularVelocity(body_->getAngularVelocity());
+}
+
+void RigidBody::ReadState(double s[12]) const {
+  Eigen::Vector3d p_ned;
+  Eigen::Matrix3d R_ned_frd;
+  Vector6d nu;
+  ReadPose(&p_ned, &R_ned_frd, &nu);
+  const Eigen::Vector3d rpy = frames::RpyFromRotation(R_ned_frd);
   for (int i = 0; i < 3; ++i) {
     s[i] = p_ned[i];
     s[3 + i] = rpy[i];
-    s[6 + i] = v_frd[i];
-    s[9 + i] = w_frd[i];
+    s[6 + i] = nu[i];
+    s[9 + i] = nu[3 + i];
   }
 }
 

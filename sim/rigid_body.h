@@ -43,6 +43,12 @@ class RigidBody {
   void ReadState(double state[12]) const;
   // R_NED_FRD of the current pose.
   Eigen::Matrix3d AttitudeNed() const;
+  // The body origin's pose and velocity: position NED, attitude R_NED_FRD,
+  // nu = [v; omega] body FRD (what ReadState gives, before the Euler angles).
+  void ReadPose(Eigen::Vector3d* p_ned, Eigen::Matrix3d* R_ned_frd, Vector6d* nu) const;
+  // Puts the body at that pose and velocity (fathom's own integrator, RK4:
+  // Bullet then holds the state for collision detection and the next step).
+  void WritePose(const Eigen::Vector3d& p_ned, const Eigen::Matrix3d& R_ned_frd, const Vector6d& nu);
   // Make the coming Bullet step realise nu_dot (body FRD at the origin), given
   // the current nu.
   void ApplyAcceleration(const Vector6d& nu_dot, const Vector6d& nu);

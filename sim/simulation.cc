@@ -13,10 +13,12 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <iostream>
 
 #include "sim/bus.h"
 #include "sim/csv_log.h"
 #include "sim/error.h"
+#include "sim/frames.h"
 #include "sim/plugin_host.h"
 #include "sim/rigid_body.h"
 
@@ -34,7 +36,7 @@ constexpr double kMaxAngularVelocity = 1e3;  // rad/s
 
 // A saved state starts with these, then the model's fingerprint.
 constexpr char kStateMagic[8] = {'F', 'A', 'T', 'H', 'O', 'M', 'S', 'T'};
-constexpr uint32_t kStateFormat = 1;
+constexpr uint32_t kStateFormat = 2;  // 2: the energy ledger
 
 }  // namespace
 
@@ -56,6 +58,13 @@ class PhysicsWorld {
     world_.setGravity(btVector3(0, 0, 0));
   }
   btDiscreteDynamicsWorld* world() { return &world_; }
+  // Broad phase at the bodies' current poses: afterwards every pair of bodies
+  // whose bounding boxes overlap is in the pair cache.
+  const btBroadphasePairArray& OverlappingPairs() {
+    world_.updateAabbs();
+    broadphase_.calculateOverlappingPairs(&dispatcher_);
+    return broadphase_.getOverlappingPairCache()->getOverlappingPairArray();
+  }
 
  private:
   btDefaultCollisionConfiguration config_;
@@ -76,7 +85,28 @@ struct Simulation::VehicleRun {
   double* wrench = nullptr;
   double* added_mass = nullptr;
   double* accel = nullptr;
+  double* current = nullptr;
+  const double* potential = nullptr;  // "potential_energy" when a plugin publishes it
   std::vector<std::unique_ptr<PluginInstance>> plugins;
+  // The contributors to "wrench", in the order they add to it: [0] the held
+  // actuator (or tau) wrench, then the world's environment plugins, then this
+  // vehicle's. `c` is each one's contribution at the current step or stage.
+  struct Source {
+    PluginInstance* plugin = nullptr;  // nullptr: actuators
+    bool staged = false;               // evaluated at every RK4 stage
+    double c[6] = {0, 0, 0, 0, 0, 0};
+  };
+  std::vector<Source> sources;
+  EnergyLedger ledger;
+  // One RK4 step: the start (p0, q0 = R_NED_FRD as w x y z, nu0), the stage
+  // state, the weighted sum of the stage derivatives, and the bus signals the
+  // stages overwrite (put back afterwards).
+  bool rk4 = false;
+  bool in_contact = false;
+  Eigen::Vector3d p0, p, dp_sum;
+  Eigen::Vector4d q0, q, dq_sum;
+  math::Vector6d nu0, nu, dnu_sum;
+  double saved[12 + 6 + 6 + 36];
   struct Column {
     std::string name;
     const double* value;
@@ -190,7 +220,7 @@ void Simulation::Build(bool echo_warnings) {
     v->wrench = v->bus.Get(FATHOM_SIG_WRENCH, 6);
     v->added_mass = v->bus.Get(FATHOM_SIG_ADDED_MASS, 36);
     v->accel = v->bus.Get(FATHOM_SIG_ACCEL, 6);
-    v->bus.Get(FATHOM_SIG_CURRENT, 6);
+    v->current = v->bus.Get(FATHOM_SIG_CURRENT, 6);
     v->columns.push_back({"t", &time_});
     for (int i = 0; i < FATHOM_STATE_SIZE; ++i) v->columns.push_back({kStateNames[i], v->state + i});
     for (int k = 0; k < 6; ++k) v->columns.push_back({std::string("tau_") + marine::kWrenchNames[k], v->tau + k});
@@ -222,6 +252,29 @@ void Simulation::Build(bool echo_warnings) {
   StateWriter out(&configured_buses_);
   world_bus_->Save(out);
   for (const auto& v : vehicles_) v->bus.Save(out);
+
+  // The wrench's contributors, for the RK4 stages and the energy ledger.
+  for (auto& v : vehicles_) {
+    std::vector<EnergyLedger::Source> roles{{"actuators", EnergyLedger::Role::kActuators}};
+    v->sources.assign(1, VehicleRun::Source{});
+    const auto add = [&](PluginInstance* p) {
+      VehicleRun::Source src;
+      src.plugin = p;
+      src.staged = spec().integrator == WorldSpec::Integrator::kRk4 && p->evaluated_at_stages();
+      v->sources.push_back(src);
+      const bool mine = p->plugin().vehicle >= 0;
+      roles.push_back({p->plugin().spec.name, mine && p->publishes_potential() ? EnergyLedger::Role::kConservative
+                                              : std::string(p->plugin().desc().name) == "hydrodynamics"
+                                                  ? EnergyLedger::Role::kDamping
+                                                  : EnergyLedger::Role::kDisturbance});
+    };
+    for (auto& p : world_plugins_)
+      if (p->kind() == FATHOM_KIND_ENVIRONMENT) add(p.get());
+    for (auto& p : v->plugins)
+      if (p->kind() == FATHOM_KIND_ENVIRONMENT) add(p.get());
+    v->potential = v->bus.Size(FATHOM_SIG_POTENTIAL) == 1 ? v->bus.Get(FATHOM_SIG_POTENTIAL, 1) : nullptr;
+    v->ledger = EnergyLedger(std::move(roles));
+  }
 }
 
 Simulation::~Simulation() {
@@ -234,6 +287,7 @@ Simulation::~Simulation() {
 double Simulation::time() const { return static_cast<double>(step_) * spec().step; }
 const std::string& Simulation::vehicle_name(int i) const { return vehicles_[static_cast<size_t>(i)]->name(); }
 const double* Simulation::state(int i) const { return vehicles_[static_cast<size_t>(i)]->state; }
+const EnergyLedger& Simulation::energy(int i) const { return vehicles_[static_cast<size_t>(i)]->ledger; }
 const double* Simulation::signal(int i, const std::string& name) const {
   Bus& bus = vehicles_[static_cast<size_t>(i)]->bus;
   const int n = bus.Size(name);
@@ -283,6 +337,7 @@ void Simulation::ResetTo(uint64_t seed) {
   for (auto& v : vehicles_) {
     ok = ok && v->bus.Load(in);
     v->M_factored.setConstant(std::nan(""));
+    v->ledger = EnergyLedger(v->ledger.sources());
   }
   if (!ok) throw std::logic_error("Simulation::Reset: the configured buses did not read back");
   for (auto& p : world_plugins_) p->Reset(seed);
@@ -347,6 +402,7 @@ std::vector<unsigned char> Simulation::SaveState() const {
     v->body->SaveState(out);
     v->bus.Save(out);
     for (const auto& p : v->plugins) p->SaveState(out);
+    const_cast<EnergyLedger&>(v->ledger).State(out);
   }
   return bytes;
 }
@@ -393,6 +449,8 @@ void Simulation::Load(const std::vector<unsigned char>& bytes) {
     ok = ok && v->body->LoadState(in) && v->bus.Load(in);
     if (!ok) break;
     for (auto& p : v->plugins) p->LoadState(in);
+    v->ledger.State(in);
+    ok = in.ok();
     v->M_factored.setConstant(std::nan(""));
   }
   if (!ok || !in.done()) throw InputError("saved state: the buses or bodies do not match this world, or it is truncated");
@@ -469,7 +527,8 @@ bool Simulation::Step() {
   for (auto& v : vehicles_)
     for (int k = 0; k < 6; ++k) v->wrench[k] = v->entry->has_actuator ? 0.0 : v->tau[k];
   RunPhase(FATHOM_KIND_ACTUATOR);
-  RunPhase(FATHOM_KIND_ENVIRONMENT);
+  RunEnvironment();
+  for (auto& v : vehicles_) Observe(*v);
   // Record: the state at t with everything computed for the step that starts at t.
   if (step_ % model_->log_period() == 0)
     for (auto& v : vehicles_) {
@@ -482,43 +541,247 @@ bool Simulation::Step() {
     Finish();
     return false;
   }
+  const double h = spec().step;
+  MarkContacts();
+  bool any_rk4 = false;
   for (auto& v : vehicles_) {
     // (M_RB + M_A) nu_dot = tau_ext - C_RB(nu) nu; M_A and the hydrodynamic
     // forces come from the environment plugins through the bus.
-    const Matrix6d& M_RB = v->entry->M_RB;
-    const math::Vector6d nu = Eigen::Map<const math::Vector6d>(v->state + 6);
-    const Matrix6d M = M_RB + Eigen::Map<const Eigen::Matrix<double, 6, 6, Eigen::RowMajor>>(v->added_mass);
+    const Matrix6d M = v->entry->M_RB + Eigen::Map<const Eigen::Matrix<double, 6, 6, Eigen::RowMajor>>(v->added_mass);
     if (!(M.array() == v->M_factored.array()).all()) {
       v->lu.compute(M);
       v->M_factored = M;
       if (!(std::fabs(v->lu.determinant()) > 0.0))
         throw DivergedError("vehicle '" + v->name() + "': the mass matrix M_RB + M_A is singular");
     }
-    const math::Vector6d rhs = Eigen::Map<const math::Vector6d>(v->wrench) - math::CoriolisFromMass(M_RB, nu) * nu;
-    math::Vector6d nu_dot = v->lu.solve(rhs);
-    if (v->entry->spec.planar) {
-      // Thesis eq. 3.16: the planar restriction drops heave, roll and pitch. With
-      // w = p = q = 0 the surge, sway and yaw rows of the 6x6 system then solve
-      // the 3x3 block of M exactly.
-      const int keep[3] = {0, 1, 5};
-      Eigen::Matrix3d M3;
-      Eigen::Vector3d r3;
-      for (int i = 0; i < 3; ++i) {
-        r3[i] = rhs[keep[i]];
-        for (int j = 0; j < 3; ++j) M3(i, j) = M(keep[i], keep[j]);
-      }
-      const Eigen::Vector3d a3 = M3.partialPivLu().solve(r3);
-      nu_dot.setZero();
-      for (int i = 0; i < 3; ++i) nu_dot[keep[i]] = a3[i];
-    }
+    const math::Vector6d nu = Eigen::Map<const math::Vector6d>(v->state + 6);
+    const math::Vector6d nu_dot = Acceleration(*v, nu, v->wrench);
     Eigen::Map<math::Vector6d>(v->accel) = nu_dot;
+    v->rk4 = spec().integrator == WorldSpec::Integrator::kRk4 && !v->in_contact;
+    if (v->rk4) {
+      any_rk4 = true;
+      continue;
+    }
+    // Euler: Bullet realises nu_dot over the step; the work of each source by
+    // the left rectangle rule (the method's own quadrature).
+    for (size_t i = 0; i < v->sources.size(); ++i)
+      v->ledger.AddWork(i, h * nu.dot(Eigen::Map<const math::Vector6d>(v->sources[i].c)));
+    if (v->in_contact) v->ledger.CountContactStep();
     v->body->ApplyAcceleration(nu_dot, nu);
   }
-  physics_->world()->stepSimulation(spec().step, 0);
-  for (auto& v : vehicles_)
+  if (any_rk4) IntegrateRk4(h);
+  physics_->world()->stepSimulation(h, 0);
+  for (auto& v : vehicles_) {
+    // RK4 vehicles: Bullet moved them without forces; their state is fathom's.
+    if (v->rk4) v->body->WritePose(v->p, frames::RotationFromQuaternion(v->q), v->nu);
     if (v->entry->spec.planar) v->body->ProjectPlanar();
+  }
   ++step_;
   return true;
+}
+
+math::Vector6d Simulation::Acceleration(const VehicleRun& v, const math::Vector6d& nu, const double* wrench) const {
+  const Matrix6d& M_RB = v.entry->M_RB;
+  const math::Vector6d rhs = Eigen::Map<const math::Vector6d>(wrench) - math::CoriolisFromMass(M_RB, nu) * nu;
+  math::Vector6d nu_dot = v.lu.solve(rhs);
+  if (v.entry->spec.planar) {
+    // Thesis eq. 3.16: the planar restriction drops heave, roll and pitch. With
+    // w = p = q = 0 the surge, sway and yaw rows of the 6x6 system then solve
+    // the 3x3 block of M exactly.
+    const int keep[3] = {0, 1, 5};
+    Eigen::Matrix3d M3;
+    Eigen::Vector3d r3;
+    for (int i = 0; i < 3; ++i) {
+      r3[i] = rhs[keep[i]];
+      for (int j = 0; j < 3; ++j) M3(i, j) = v.M_factored(keep[i], keep[j]);
+    }
+    const Eigen::Vector3d a3 = M3.partialPivLu().solve(r3);
+    nu_dot.setZero();
+    for (int i = 0; i < 3; ++i) nu_dot[keep[i]] = a3[i];
+  }
+  return nu_dot;
+}
+
+void Simulation::RunEnvironment() {
+  // Phase 7, recording what each source adds to each vehicle's wrench.
+  const double t = time();
+  for (auto& v : vehicles_) std::memcpy(v->sources[0].c, v->wrench, sizeof v->sources[0].c);
+  size_t j = 1;  // the first world plugin's source
+  double before[6];
+  for (auto& p : world_plugins_) {
+    if (p->kind() != FATHOM_KIND_ENVIRONMENT) continue;
+    for (auto& v : vehicles_) std::memcpy(v->sources[j].c, v->wrench, sizeof before);
+    if (p->Due(step_)) p->Step(t, step_);
+    for (auto& v : vehicles_)
+      for (int k = 0; k < 6; ++k) v->sources[j].c[k] = v->wrench[k] - v->sources[j].c[k];
+    ++j;
+  }
+  for (auto& v : vehicles_) {
+    size_t i = j;
+    for (auto& p : v->plugins) {
+      if (p->kind() != FATHOM_KIND_ENVIRONMENT) continue;
+      std::memcpy(before, v->wrench, sizeof before);
+      if (p->Due(step_)) p->Step(t, step_);
+      for (int k = 0; k < 6; ++k) v->sources[i].c[k] = v->wrench[k] - before[k];
+      ++i;
+    }
+  }
+}
+
+void Simulation::EvaluateEnvironment(double t, int stage) {
+  // The environment at a stage: the held sources as they were at the step's
+  // start, the staged ones evaluated at the stage state on the bus.
+  for (auto& v : vehicles_)
+    if (v->rk4) std::memcpy(v->wrench, v->sources[0].c, sizeof v->sources[0].c);
+  const auto add = [&](VehicleRun& v, size_t i, bool evaluated, const double* before) {
+    double* c = v.sources[i].c;
+    if (evaluated)
+      for (int k = 0; k < 6; ++k) c[k] = v.wrench[k] - before[k];
+    else
+      for (int k = 0; k < 6; ++k) v.wrench[k] += c[k];
+  };
+  size_t j = 1;
+  for (auto& p : world_plugins_) {
+    if (p->kind() != FATHOM_KIND_ENVIRONMENT) continue;
+    const bool staged = vehicles_.empty() ? false : vehicles_[0]->sources[j].staged;
+    for (auto& v : vehicles_)
+      if (v->rk4) std::memcpy(v->saved, v->wrench, 6 * sizeof(double));
+    if (staged) p->Evaluate(t, step_, stage);
+    for (auto& v : vehicles_)
+      if (v->rk4) add(*v, j, staged, v->saved);
+    ++j;
+  }
+  double before[6];
+  for (auto& v : vehicles_) {
+    if (!v->rk4) continue;
+    size_t i = j;
+    for (auto& p : v->plugins) {
+      if (p->kind() != FATHOM_KIND_ENVIRONMENT) continue;
+      const bool staged = v->sources[i].staged;
+      std::memcpy(before, v->wrench, sizeof before);
+      if (staged) p->Evaluate(t, step_, stage);
+      add(*v, i, staged, before);
+      ++i;
+    }
+  }
+}
+
+void Simulation::IntegrateRk4(double h) {
+  // Classical RK4 on y = (p_NED, q, nu), q the unit quaternion of R_NED_FRD:
+  //   p_dot = R(q) v,  q_dot = 1/2 q (x) [0; omega],  nu_dot = M^-1 (wrench(y, t) - C_RB(nu) nu).
+  // Stage 1 is the step itself (the environment was evaluated at y0 in phase 7).
+  static constexpr double kA[4] = {0.0, 0.5, 0.5, 1.0};
+  static constexpr double kB[4] = {1.0 / 6.0, 1.0 / 3.0, 1.0 / 3.0, 1.0 / 6.0};
+  const double t = time();
+  const auto derivative = [](const VehicleRun& v, const Eigen::Vector3d& lin, Eigen::Vector3d* dp,
+                             Eigen::Vector4d* dq) {
+    const Eigen::Vector3d w = v.nu.tail<3>();
+    const Eigen::Vector4d& q = v.q;  // w x y z
+    *dp = frames::RotationFromQuaternion(q) * lin;
+    *dq = 0.5 * Eigen::Vector4d(-q[1] * w[0] - q[2] * w[1] - q[3] * w[2], q[0] * w[0] + q[2] * w[2] - q[3] * w[1],
+                                q[0] * w[1] + q[3] * w[0] - q[1] * w[2], q[0] * w[2] + q[1] * w[1] - q[2] * w[0]);
+  };
+  for (auto& v : vehicles_) {
+    // Every vehicle's signals the stages overwrite (world plugins write to all of them).
+    double* s = v->saved;
+    std::memcpy(s, v->state, 12 * sizeof(double));
+    std::memcpy(s + 12, v->wrench, 6 * sizeof(double));
+    std::memcpy(s + 18, v->current, 6 * sizeof(double));
+    std::memcpy(s + 24, v->added_mass, 36 * sizeof(double));
+    if (!v->rk4) continue;
+    Eigen::Matrix3d R;
+    v->body->ReadPose(&v->p0, &R, &v->nu0);
+    const Eigen::Quaterniond q(R);
+    v->q0 = Eigen::Vector4d(q.w(), q.x(), q.y(), q.z());
+    if (v->entry->spec.planar) v->nu0[FATHOM_W - 6] = v->nu0[FATHOM_P - 6] = v->nu0[FATHOM_Q - 6] = 0.0;
+    v->p = v->p0;
+    v->q = v->q0;
+    v->nu = v->nu0;
+    // Stage 1.
+    Eigen::Vector3d dp;
+    Eigen::Vector4d dq;
+    derivative(*v, v->nu.head<3>(), &dp, &dq);
+    const math::Vector6d dnu = Eigen::Map<const math::Vector6d>(v->accel);
+    v->dp_sum = kB[0] * dp;
+    v->dq_sum = kB[0] * dq;
+    v->dnu_sum = kB[0] * dnu;
+    for (size_t i = 0; i < v->sources.size(); ++i)
+      v->ledger.AddWork(i, h * kB[0] * v->nu.dot(Eigen::Map<const math::Vector6d>(v->sources[i].c)));
+    // Stage 2's state.
+    v->p = v->p0 + h * kA[1] * dp;
+    v->q = v->q0 + h * kA[1] * dq;
+    v->nu = v->nu0 + h * kA[1] * dnu;
+  }
+  for (int stage = 2; stage <= 4; ++stage) {
+    for (auto& v : vehicles_) {
+      if (!v->rk4) continue;
+      // The stage state on the bus, as the host reads a state (planar: level at its depth).
+      const Eigen::Vector3d rpy = frames::RpyFromRotation(frames::RotationFromQuaternion(v->q));
+      for (int k = 0; k < 3; ++k) {
+        v->state[k] = v->p[k];
+        v->state[3 + k] = rpy[k];
+      }
+      for (int k = 0; k < 6; ++k) v->state[6 + k] = v->nu[k];
+      if (v->entry->spec.planar) {
+        v->state[FATHOM_Z] = v->entry->spec.xyz[2];
+        v->state[FATHOM_ROLL] = v->state[FATHOM_PITCH] = 0.0;
+      }
+    }
+    EvaluateEnvironment(t + kA[stage - 1] * h, stage);
+    for (auto& v : vehicles_) {
+      if (!v->rk4) continue;
+      Eigen::Vector3d dp;
+      Eigen::Vector4d dq;
+      derivative(*v, v->nu.head<3>(), &dp, &dq);
+      const math::Vector6d dnu = Acceleration(*v, v->nu, v->wrench);
+      const double b = kB[stage - 1];
+      v->dp_sum += b * dp;
+      v->dq_sum += b * dq;
+      v->dnu_sum += b * dnu;
+      for (size_t i = 0; i < v->sources.size(); ++i)
+        v->ledger.AddWork(i, h * b * v->nu.dot(Eigen::Map<const math::Vector6d>(v->sources[i].c)));
+      if (stage < 4) {
+        const double a = kA[stage];
+        v->p = v->p0 + h * a * dp;
+        v->q = v->q0 + h * a * dq;
+        v->nu = v->nu0 + h * a * dnu;
+      }
+    }
+  }
+  for (auto& v : vehicles_) {
+    const double* s = v->saved;
+    std::memcpy(v->state, s, 12 * sizeof(double));
+    std::memcpy(v->wrench, s + 12, 6 * sizeof(double));
+    std::memcpy(v->current, s + 18, 6 * sizeof(double));
+    std::memcpy(v->added_mass, s + 24, 36 * sizeof(double));
+    if (!v->rk4) continue;
+    v->p = v->p0 + h * v->dp_sum;
+    v->q = (v->q0 + h * v->dq_sum).normalized();
+    v->nu = v->nu0 + h * v->dnu_sum;
+  }
+}
+
+void Simulation::MarkContacts() {
+  // A vehicle whose bounding box overlaps another body's is near contact: it
+  // takes this step with Bullet's contact solver (Euler). One vehicle alone
+  // cannot touch anything: no broad phase then.
+  for (auto& v : vehicles_) v->in_contact = false;
+  if (vehicles_.size() < 2 || spec().integrator != WorldSpec::Integrator::kRk4) return;
+  const btBroadphasePairArray& pairs = physics_->OverlappingPairs();
+  for (int i = 0; i < pairs.size(); ++i) {
+    const auto* a = static_cast<const btCollisionObject*>(pairs[i].m_pProxy0->m_clientObject);
+    const auto* b = static_cast<const btCollisionObject*>(pairs[i].m_pProxy1->m_clientObject);
+    if (a->hasContactResponse() == false || b->hasContactResponse() == false) continue;
+    for (auto& v : vehicles_)
+      if (v->body->body() == a || v->body->body() == b) v->in_contact = true;
+  }
+}
+
+void Simulation::Observe(VehicleRun& v) {
+  const math::Vector6d nu = Eigen::Map<const math::Vector6d>(v.state + 6);
+  const Matrix6d M = v.entry->M_RB + Eigen::Map<const Eigen::Matrix<double, 6, 6, Eigen::RowMajor>>(v.added_mass);
+  const double kinetic = 0.5 * nu.dot(M * nu);
+  v.ledger.Observe(time(), kinetic, v.potential ? *v.potential : 0.0);
 }
 
 void Simulation::Finish() {
@@ -527,6 +790,11 @@ void Simulation::Finish() {
   for (auto& p : world_plugins_) p->Finish();
   for (auto& v : vehicles_)
     for (auto& p : v->plugins) p->Finish();
+  if (env_->EchoWarnings())
+    for (const auto& v : vehicles_) {
+      const std::string w = v->ledger.Warning(v->name(), spec().step);
+      if (!w.empty()) std::cerr << "fathom: warning: " << w << "\n";
+    }
   FlushLogs();
 }
 

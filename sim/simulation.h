@@ -10,11 +10,23 @@
 // for bit, as a fresh run (tests/sim/test_model_state.cc). One limit: Bullet's
 // contact cache (persistent manifolds, its warm start) is not part of the
 // state, so a run saved while two vehicles touch continues slightly differently.
+//
+// Integrators (<physics integrator>): "rk4" (the default) steps every
+// free-floating vehicle with fathom's classical RK4 on position, unit
+// quaternion and body velocities, solving (M_RB + M_A) nu_dot = wrench -
+// C_RB(nu) nu at each of the four stages, with the environment plugins
+// evaluated at each stage's state and time (plugin ABI v3 `evaluate`) and the
+// sensors, guidance, controllers, allocators and actuators held over the step;
+// Bullet keeps the bodies for collision detection. A vehicle whose bounding box
+// touches another body's at the start of a step is stepped the contact-safe
+// way for that step: "euler", Bullet's semi-implicit Euler with its contact
+// solver, which is also the whole method with integrator="euler".
 #ifndef FATHOM_SIM_SIMULATION_H_
 #define FATHOM_SIM_SIMULATION_H_
 
 #include <fathom/plugin.h>
 
+#include <Eigen/Core>
 #include <cstdint>
 #include <functional>
 #include <map>
@@ -22,6 +34,7 @@
 #include <string>
 #include <vector>
 
+#include "sim/energy_ledger.h"
 #include "sim/model.h"
 #include "sim/plugin_loader.h"
 #include "sim/world_spec.h"
@@ -116,6 +129,8 @@ class Simulation {
   // The true state of vehicle i now, at time() (the "state" signal holds the
   // state at the start of the last step): read from the body.
   void CurrentState(int i, double out[12]) const;
+  // Vehicle i's energy ledger (sim/energy_ledger.h), up to the current step.
+  const EnergyLedger& energy(int i) const;
   // Metrics plugins reported at the end of the run: vehicle -> plugin -> name -> value.
   const std::map<std::string, std::map<std::string, std::map<std::string, double>>>& metrics() const {
     return metrics_;
@@ -131,6 +146,14 @@ class Simulation {
   void Build(bool echo_warnings);
   void BuildBodies();
   void RunPhase(int kind);
+  void RunEnvironment();
+  void EvaluateEnvironment(double t, int stage);
+  void MarkContacts();
+  void IntegrateRk4(double h);
+  void Observe(VehicleRun& v);
+  // nu_dot of vehicle v at velocity nu under `wrench` (its current factorised M).
+  Eigen::Matrix<double, 6, 1> Acceleration(const VehicleRun& v, const Eigen::Matrix<double, 6, 1>& nu,
+                                           const double* wrench) const;
   void CheckFinite(const VehicleRun& v) const;
   void Finish();
   void CloseLogs();

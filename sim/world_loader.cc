@@ -341,8 +341,18 @@ WorldSpec Parse(XMLDocument& doc, const std::string& path, const std::vector<Set
               {"physics", "water", "log", "render"});
 
   if (const XMLElement* e = root->FirstChildElement("physics")) {
-    ck.Attributes(e, {"step", "duration", "gravity"});
+    ck.Attributes(e, {"step", "duration", "gravity", "integrator"});
     ck.Children(e, {});
+    if (const char* in = e->Attribute("integrator")) {
+      const std::string v = in;
+      if (v == "rk4")
+        w.integrator = WorldSpec::Integrator::kRk4;
+      else if (v == "euler")
+        w.integrator = WorldSpec::Integrator::kEuler;
+      else
+        ck.Fail(e, "<physics integrator>: expected 'rk4' (4th order, the default) or 'euler' (Bullet's "
+                   "semi-implicit Euler), got '" + v + "'" + DidYouMean(v, {"rk4", "euler"}));
+    }
     w.step = ck.Number(e, "step", w.step, 0.0, 0.1, true);
     w.duration = ck.Number(e, "duration", w.duration, 0.0, 1e7, true);
     w.gravity = ck.Number(e, "gravity", w.gravity, 0.0, 100.0);

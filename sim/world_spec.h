@@ -66,6 +66,13 @@ struct WorldSpec {
   uint64_t seed = 0;
   double step = 0.001;     // s
   double duration = 10.0;  // s
+  // <physics integrator>: how free-floating vehicles are stepped.
+  //   kRk4:   fathom's classical RK4 on position, unit quaternion and body
+  //           velocities, the environment evaluated at every stage (default);
+  //   kEuler: Bullet's semi-implicit Euler (first order).
+  // A vehicle in contact is stepped with kEuler either way (sim/simulation.h).
+  enum class Integrator { kRk4, kEuler };
+  Integrator integrator = Integrator::kRk4;
   double gravity = 9.81;   // m/s^2, NED +z
   double water_density = 1000.0;  // kg/m^3
   double log_rate = 20.0;  // Hz

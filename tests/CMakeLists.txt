@@ -22,6 +22,7 @@ endfunction()
 fathom_test_plugin(test_abi_mismatch sim/plugins/abi_mismatch.cc)
 fathom_test_plugin(test_size_mismatch sim/plugins/size_mismatch.cc)
 fathom_test_plugin(test_abi_v1 sim/plugins/abi_v1.cc)
+fathom_test_plugin(test_abi_v2 sim/plugins/abi_v2.cc)
 fathom_test_plugin(test_seed_no_reset sim/plugins/seed_no_reset.cc)
 add_library(test_no_entry MODULE sim/plugins/no_entry.cc)
 set_target_properties(test_no_entry PROPERTIES PREFIX "" OUTPUT_NAME "fathom_test_no_entry"
@@ -36,6 +37,10 @@ fathom_test(test_vehicle_model sim/test_vehicle_model.cc)
 fathom_test(test_plugin_host sim/test_plugin_host.cc)
 fathom_test(test_model_state sim/test_model_state.cc)
 fathom_test(test_csv_log sim/test_csv_log.cc)
+# The integrators against an independent reference (GSL rk8pd; tests/support/reference_6dof.h), issue 12.
+find_package(GSL REQUIRED)
+fathom_test(test_integrator sim/test_integrator.cc)
+target_link_libraries(test_integrator PRIVATE GSL::gsl PkgConfig::TINYXML2)
 # One unit-test file per plugin: tests/plugins/test_<name>.cc, tests/controllers/test_<name>.cc
 # (listed: a missing file is a configure error).
 foreach(p IN ITEMS scripted_wrench hydrodynamics restoring current disturbance thrusters state_sensor metrics)
@@ -46,7 +51,7 @@ foreach(p IN ITEMS pid smc_simple smc_improved references static_allocation qp_a
 endforeach()
 fathom_test(test_run_world integration/test_run_world.cc)
 fathom_test(test_closed_loop integration/test_closed_loop.cc)
-add_dependencies(test_plugin_host test_abi_mismatch test_size_mismatch test_no_entry test_probe test_constant_ctrl)
+add_dependencies(test_plugin_host test_abi_mismatch test_size_mismatch test_abi_v1 test_abi_v2 test_no_entry test_probe test_constant_ctrl)
 add_dependencies(test_run_world test_probe test_constant_ctrl fathom)
 target_compile_definitions(test_run_world PRIVATE FATHOM_EXE="$<TARGET_FILE:fathom>")
 

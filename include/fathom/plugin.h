@@ -1,5 +1,5 @@
 /*
- * fathom plugin ABI, version 2 (plain C; no STL, no exceptions cross it).
+ * fathom plugin ABI, version 3 (plain C; no STL, no exceptions cross it).
  *
  * A plugin is a shared library exporting exactly one symbol:
  *
@@ -30,6 +30,13 @@
  * state returns 0 from state_size). A version-1 plugin is refused at load time
  * with a message saying this.
  *
+ * Changes from version 2: `evaluate`, the stage evaluation of environment
+ * plugins (optional; NULL keeps the plugin's contribution held over the step).
+ * The host's 4th-order integrator (<physics integrator="rk4">) evaluates the
+ * environment at the intermediate states of each step through it. The
+ * descriptor grew, so a version-2 plugin is refused at load time: rebuilding
+ * it against these headers is enough (a C++ plugin needs no source change).
+ *
  * Most authors never see this header: <fathom/plugin.hpp> wraps it in C++.
  */
 #ifndef FATHOM_PLUGIN_H_
@@ -42,7 +49,7 @@
 extern "C" {
 #endif
 
-#define FATHOM_ABI_VERSION 2u
+#define FATHOM_ABI_VERSION 3u
 
 #if defined(_WIN32)
 #define FATHOM_EXPORT __declspec(dllexport)
@@ -186,6 +193,15 @@ typedef struct fathom_step_info {
   double* wrench_out;
 } fathom_step_info;
 
+/* One intermediate stage of a physics step (plugin ABI v3, `evaluate`). */
+typedef struct fathom_stage_info {
+  double t;       /* time of this stage, s: the step's start t0 plus a fraction of dt */
+  double t0;      /* start of the step, s (what step's info->t was) */
+  double dt;      /* the physics step, s */
+  uint64_t step;  /* physics step counter of the step this stage belongs to */
+  int32_t stage;  /* 2, 3, 4 for RK4 (stage 1 is the step's own call to step) */
+} fathom_stage_info;
+
 typedef struct fathom_plugin_desc {
   uint32_t abi_version; /* FATHOM_ABI_VERSION */
   uint32_t struct_size; /* sizeof(fathom_plugin_desc) */
@@ -210,6 +226,20 @@ typedef struct fathom_plugin_desc {
   int32_t (*reset)(void* self, uint64_t seed);
   /* Return 0 on success; nonzero after host->error stops the run. */
   int32_t (*step)(void* self, const fathom_step_info* info);
+  /* Optional, environment plugins only (NULL otherwise, or when the output
+   * may be held over a physics step). The stage evaluation of the 4th-order
+   * integrator: the host has written an intermediate state of the step into
+   * the bus signal "state" (and the world's other vehicles' states) and the
+   * other plugins' held outputs into "wrench"; evaluate adds this plugin's
+   * force at that state and at time info->t to "wrench", exactly as step
+   * would, and may write "current" and "added_mass" as step does. It has no
+   * side effects: it changes no running state (no random draws, no filters,
+   * no log values) and writes no other signal, so a step with stages leaves
+   * the plugin exactly as step alone would. The host restores "state",
+   * "wrench", "current" and "added_mass" after the stages. Called only when
+   * the plugin runs every physics step (no rate=). Return 0; nonzero after
+   * host->error stops the run. */
+  int32_t (*evaluate)(const void* self, const fathom_stage_info* info);
   /* End of run: report metrics. May be NULL. */
   void (*finish)(void* self);
   /* Required. Bytes of the instance's running state now (0 if it has none). */

@@ -1,4 +1,4 @@
-// Header-only C++ wrapper over the C plugin ABI (<fathom/plugin.h>, version 2).
+// Header-only C++ wrapper over the C plugin ABI (<fathom/plugin.h>, version 3).
 //
 // A plugin is a class with
 //   static std::vector<fathom::ParamSpec> Parameters();   // or FATHOM_PARAMS(...)
@@ -6,6 +6,7 @@
 //   template <class S> void State(S& s) { s(a_, b_); }    // its running state (<fathom/state.h>)
 //   void Reset(uint64_t seed);                            // optional, see below
 //   void Step(const fathom::StepInfo& info);
+//   void Evaluate(const fathom::StageInfo& stage) const;   // optional, environment plugins
 //   void Finish(fathom::Host& host);                       // optional
 // and one line registering it:
 //   FATHOM_PLUGIN(MyPlugin, "my_plugin", FATHOM_KIND_ENVIRONMENT, "1.0.0", "what it does");
@@ -17,6 +18,15 @@
 // Reset(uint64_t seed) runs after the state is back at its configured values;
 // it is required when Configure reads host.seed() (re-seed the random streams
 // from the new seed there), and refused at configure time when missing.
+//
+// Evaluate: the stage evaluation of the 4th-order integrator (<fathom/plugin.h>,
+// `evaluate`). The host has put an intermediate state of the step on the bus;
+// add this plugin's force at that state and at time stage.t to "wrench", as
+// Step does, without changing anything else: it is const, so the compiler
+// keeps the running state untouched (write only through the bus pointers
+// "wrench", "current" or "added_mass"). Typically Step calls the same const
+// helper and then updates its running state. Without Evaluate the plugin's
+// contribution is held over the step, like a controller's output.
 //
 // Exceptions never cross the ABI: anything thrown from Configure, Reset or Step
 // is reported through the host with the key and line it names, and the run
@@ -279,6 +289,15 @@ struct StepInfo {
   double dt;
   uint64_t step;
   double* wrench_out;  // controllers only
+};
+
+// One intermediate stage of a physics step (see Evaluate above).
+struct StageInfo {
+  double t;       // time of this stage, s
+  double t0;      // start of the step, s
+  double dt;      // the physics step, s
+  uint64_t step;  // the step this stage belongs to
+  int stage;      // 2, 3, 4 (RK4)
 };
 
 }  // namespace fathom

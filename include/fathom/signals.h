@@ -18,6 +18,10 @@
  *  "current"       6   environment                fluid velocity at the vehicle, body FRD
  *                                                 (u v w p q r); nu_r = nu - current
  *  "accel"         6   host, after the solve      nu_dot of the last step (body FRD)
+ *  "potential_energy" 1 environment (optional)    J: the potential its force derives from
+ *                                                 (restoring: weight and buoyancy). The host's
+ *                                                 energy ledger counts this potential's change
+ *                                                 instead of the publishing plugin's work.
  */
 #ifndef FATHOM_SIGNALS_H_
 #define FATHOM_SIGNALS_H_
@@ -31,6 +35,7 @@
 #define FATHOM_SIG_ADDED_MASS "added_mass"
 #define FATHOM_SIG_CURRENT "current"
 #define FATHOM_SIG_ACCEL "accel"
+#define FATHOM_SIG_POTENTIAL "potential_energy"
 
 #define FATHOM_STATE_SIZE 12
 

@@ -180,16 +180,15 @@ class Current {
 
   void Step(const fathom::StepInfo& info) {
     for (Target& t : targets_) {
-      const double* s = t.state;
-      const Eigen::Vector3d v_ned = model_.VelocityNed(s[FATHOM_Z]);
-      const Eigen::Vector3d v_b = fathom::current::BodyFromNed(s[FATHOM_ROLL], s[FATHOM_PITCH], s[FATHOM_YAW], v_ned);
-      for (int k = 0; k < 3; ++k) {
-        t.ned[k] = v_ned[k];
-        t.current[k] = v_b[k];
-        t.current[3 + k] = 0.0;
-      }
+      const Eigen::Vector3d v_ned = Write(t);
+      for (int k = 0; k < 3; ++k) t.ned[k] = v_ned[k];
     }
     model_.Advance(info.dt);  // the value for the next update
+  }
+  // At an RK4 stage: the current at the stage's depth and attitude, with the
+  // random processes held over the step.
+  void Evaluate(const fathom::StageInfo&) const {
+    for (const Target& t : targets_) Write(t);
   }
 
  private:
@@ -198,6 +197,17 @@ class Current {
     double* current = nullptr;
     std::array<double, 3> ned{};
   };
+  // The body-frame current on t's bus at its state; returns it in NED.
+  Eigen::Vector3d Write(const Target& t) const {
+    const double* s = t.state;
+    const Eigen::Vector3d v_ned = model_.VelocityNed(s[FATHOM_Z]);
+    const Eigen::Vector3d v_b = fathom::current::BodyFromNed(s[FATHOM_ROLL], s[FATHOM_PITCH], s[FATHOM_YAW], v_ned);
+    for (int k = 0; k < 3; ++k) {
+      t.current[k] = v_b[k];
+      t.current[3 + k] = 0.0;
+    }
+    return v_ned;
+  }
   fathom::current::CurrentModel model_;
   bool own_seed_ = false;  // seed= given: the host seed is not used
   std::vector<Target> targets_;

@@ -132,16 +132,24 @@ class DisturbancePlugin {
     if (std::fabs(info.dt - step_) > 1e-9 * step_)
       throw std::runtime_error("a disturbance must run every physics step (its wrench is rebuilt each step): "
                                "remove rate= from this plugin");
-    const Vector6d w = fathom::disturbance::BodyWrench(d_, info.t, state_[FATHOM_ROLL], state_[FATHOM_PITCH],
-                                                       state_[FATHOM_YAW], tol_);
+    const Vector6d w = Add(info.t, info.t);
     for (int i = 0; i < 6; ++i) {
-      wrench_[i] += w[i];
       total_[i] += w[i] - last_[i];
       last_[i] = w[i];
     }
   }
+  // At an RK4 stage: the wrench at the stage's time and attitude.
+  void Evaluate(const fathom::StageInfo& stage) const { Add(stage.t, stage.t0); }
 
  private:
+  // The window is tested at the step's start t_step (see disturbance_model.h).
+  Vector6d Add(double t, double t_step) const {
+    const Vector6d w = fathom::disturbance::BodyWrench(d_, t, state_[FATHOM_ROLL], state_[FATHOM_PITCH],
+                                                       state_[FATHOM_YAW], tol_, t_step);
+    for (int i = 0; i < 6; ++i) wrench_[i] += w[i];
+    return w;
+  }
+
   Disturbance d_;
   double step_ = 0.0, tol_ = 0.0;
   const double* state_ = nullptr;

@@ -73,13 +73,17 @@ struct Disturbance {
 // from <= t < to, with `tol` seconds of slack for round-off in t.
 inline bool Active(const Disturbance& d, double t, double tol) { return t + tol >= d.from && t + tol < d.to; }
 
-// The wrench in the disturbance's own frame at time t (zero outside the window).
-inline Vector6d Evaluate(const Disturbance& d, double t, double tol = 0.0) {
-  if (!Active(d, t, tol)) return Vector6d::Zero();
+// The wrench in the disturbance's own frame at time t (zero outside the
+// window). The window is tested at t_window: the start of the physics step
+// when t is an intermediate (RK4 stage) time, so the disturbance switches on
+// and off at step boundaries and acts over the whole step it is on in.
+inline Vector6d Evaluate(const Disturbance& d, double t, double tol, double t_window) {
+  if (!Active(d, t_window, tol)) return Vector6d::Zero();
   if (d.shape == Disturbance::Shape::kConstant) return d.wrench;
   const double s = std::sin(2.0 * M_PI * d.frequency * (t - d.from) + d.phase);
   return d.offset + s * d.amplitude;
 }
+inline Vector6d Evaluate(const Disturbance& d, double t, double tol = 0.0) { return Evaluate(d, t, tol, t); }
 
 
 // A wrench given in NED axes (force at and moment about the body origin) in body FRD axes.
@@ -92,8 +96,9 @@ inline Vector6d BodyFromWorld(const Vector6d& w_ned, double roll, double pitch, 
 }
 
 // The body-frame wrench on a vehicle with attitude (roll, pitch, yaw) at time t.
-inline Vector6d BodyWrench(const Disturbance& d, double t, double roll, double pitch, double yaw, double tol = 0.0) {
-  const Vector6d w = Evaluate(d, t, tol);
+inline Vector6d BodyWrench(const Disturbance& d, double t, double roll, double pitch, double yaw, double tol = 0.0,
+                           double t_window = -1.0) {
+  const Vector6d w = Evaluate(d, t, tol, t_window < 0 ? t : t_window);
   return d.frame == Disturbance::Frame::kWorld ? BodyFromWorld(w, roll, pitch, yaw) : w;
 }
 

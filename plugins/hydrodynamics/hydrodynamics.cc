@@ -95,7 +95,12 @@ class Hydrodynamics {
   template <class S>
   void State(S&) {}
 
-  void Step(const fathom::StepInfo&) {
+  void Step(const fathom::StepInfo&) { AddForce(); }
+  // The same force at an RK4 stage's state.
+  void Evaluate(const fathom::StageInfo&) const { AddForce(); }
+
+ private:
+  void AddForce() const {
     fathom::math::Vector6d nu, nu_c;
     for (int i = 0; i < 6; ++i) {
       nu[i] = state_[FATHOM_U + i];
@@ -106,7 +111,6 @@ class Hydrodynamics {
     for (int i = 0; i < 6; ++i) wrench_[i] += f[i];
   }
 
- private:
   Coefficients coeffs_;
   bool coriolis_ = true;
   bool relative_ = true;

@@ -101,6 +101,7 @@ class Restoring {
     }
     state_ = host.Signal(FATHOM_SIG_STATE, FATHOM_STATE_SIZE);
     wrench_ = host.Signal(FATHOM_SIG_WRENCH, 6);
+    potential_ = host.Signal(FATHOM_SIG_POTENTIAL, 1);
     host.LogColumn("submerged", &fraction_);
   }
 
@@ -112,18 +113,31 @@ class Restoring {
   }
 
   void Step(const fathom::StepInfo&) {
-    const Eigen::Vector3d p(state_[FATHOM_X], state_[FATHOM_Y], state_[FATHOM_Z]);
-    const Eigen::Matrix3d R = fathom::math::Rzyx(state_[FATHOM_ROLL], state_[FATHOM_PITCH], state_[FATHOM_YAW]);
-    const fathom::restoring::SubmergedState sub = fathom::restoring::Submersion(model_, p, R);
+    const fathom::restoring::SubmergedState sub = AddForce();
     fraction_ = sub.fraction;
-    const auto tau = fathom::restoring::RestoringWrench(model_, sub, R);
-    for (int i = 0; i < 6; ++i) wrench_[i] += tau[i];
+    const Eigen::Vector3d p(state_[FATHOM_X], state_[FATHOM_Y], state_[FATHOM_Z]);
+    *potential_ = fathom::restoring::Potential(model_, sub, p, Attitude());
   }
+  // The same wrench at an RK4 stage's state.
+  void Evaluate(const fathom::StageInfo&) const { AddForce(); }
 
  private:
+  Eigen::Matrix3d Attitude() const {
+    return fathom::math::Rzyx(state_[FATHOM_ROLL], state_[FATHOM_PITCH], state_[FATHOM_YAW]);
+  }
+  fathom::restoring::SubmergedState AddForce() const {
+    const Eigen::Vector3d p(state_[FATHOM_X], state_[FATHOM_Y], state_[FATHOM_Z]);
+    const Eigen::Matrix3d R = Attitude();
+    const fathom::restoring::SubmergedState sub = fathom::restoring::Submersion(model_, p, R);
+    const auto tau = fathom::restoring::RestoringWrench(model_, sub, R);
+    for (int i = 0; i < 6; ++i) wrench_[i] += tau[i];
+    return sub;
+  }
+
   fathom::restoring::RestoringModel model_;
   const double* state_ = nullptr;
   double* wrench_ = nullptr;
+  double* potential_ = nullptr;
   double fraction_ = 1.0;
 };
 

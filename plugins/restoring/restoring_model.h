@@ -226,6 +226,21 @@ inline Vector6d RestoringWrench(const RestoringModel& m, const SubmergedState& s
   return tau;
 }
 
+// The potential energy (J) that weight and buoyancy derive from, at pose
+// (p_NED, R_NED_FRD) with submersion s: U = -W z_G + B phi (z_B - z_s), z_G and
+// z_B the NED depths of the centre of gravity and of buoyancy r_b'. Its
+// gradient is -tau of RestoringWrench exactly when fully submerged and, at the
+// surface, when r_b is the centroid of the shapes (then r_b' is the submerged
+// part's centroid and B phi (z_B - z_s) = rho g times the integral of
+// (z - z_s) over the submerged volume); the energy ledger (sim/energy_ledger.h)
+// counts its change in place of this plugin's work.
+inline double Potential(const RestoringModel& m, const SubmergedState& s, const Eigen::Vector3d& p,
+                        const Eigen::Matrix3d& R) {
+  const double z_g = p.z() + R.row(2).dot(m.r_g);
+  const double z_b = p.z() + R.row(2).dot(s.center_of_buoyancy);
+  return -m.W * z_g + m.B * s.fraction * (z_b - m.surface);
+}
+
 }  // namespace fathom::restoring
 
 #endif  // FATHOM_PLUGINS_RESTORING_RESTORING_MODEL_H_

@@ -50,6 +50,16 @@ TEST(PluginLoader, RefusesAVersion1PluginSayingWhatToChange) {
   EXPECT_NE(msg.find("state_size, save_state and load_state"), std::string::npos) << msg;
 }
 
+TEST(PluginLoader, RefusesAVersion2PluginSayingARebuildIsEnough) {
+  PluginLoader loader(std::vector<std::string>{});
+  const std::string path = TestPlugin("test_abi_v2");
+  const std::string msg = Catch([&] { loader.Load(path); });
+  EXPECT_NE(msg.find(path), std::string::npos) << msg;
+  EXPECT_NE(msg.find("ABI version 2,"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("stage evaluation"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("needs no source change"), std::string::npos) << msg;
+}
+
 TEST(PluginLoader, RefusesAbiVersionMismatchNamingTheFile) {
   PluginLoader loader(std::vector<std::string>{});
   const std::string path = TestPlugin("test_abi_mismatch");

@@ -1,5 +1,5 @@
 // Implementation of <fathom/plugin.hpp>: turns a plugin class into the C
-// descriptor of plugin ABI v2. Not for plugin authors to use directly (it is a
+// descriptor of plugin ABI v3. Not for plugin authors to use directly (it is a
 // header only because FATHOM_PLUGIN instantiates it in the plugin's library).
 #ifndef FATHOM_DETAIL_PLUGIN_ADAPTER_H_
 #define FATHOM_DETAIL_PLUGIN_ADAPTER_H_
@@ -29,6 +29,18 @@ struct HasFinish : std::false_type {};
 template <class T>
 struct HasFinish<T, std::void_t<decltype(std::declval<T&>().Finish(std::declval<Host&>()))>> : std::true_type {};
 
+template <class T, class = void>
+struct HasConstEvaluate : std::false_type {};
+template <class T>
+struct HasConstEvaluate<
+    T, std::void_t<decltype(std::declval<const T&>().Evaluate(std::declval<const StageInfo&>()))>>
+    : std::true_type {};
+template <class T, class = void>
+struct HasEvaluate : std::false_type {};
+template <class T>
+struct HasEvaluate<T, std::void_t<decltype(std::declval<T&>().Evaluate(std::declval<const StageInfo&>()))>>
+    : std::true_type {};
+
 template <class T>
 struct Instance {
   explicit Instance(const fathom_host* h) : host(h) {}
@@ -51,6 +63,10 @@ struct Adapter {
   static_assert(!HasResetNoSeed<T>::value,
                 "plugin ABI v2: Reset() is Reset(uint64_t seed) now, and the wrapper already puts the State "
                 "members back to their configured values before calling it");
+
+  static_assert(HasConstEvaluate<T>::value || !HasEvaluate<T>::value,
+                "Evaluate(const fathom::StageInfo&) must be const: a stage evaluation has no side effects "
+                "(<fathom/plugin.hpp>)");
 
   static void Save(T& plugin, std::vector<unsigned char>* out) {
     out->clear();
@@ -103,6 +119,17 @@ struct Adapter {
     auto* in = static_cast<Instance<T>*>(self);
     try {
       in->plugin.Step(StepInfo{info->t, info->dt, info->step, info->wrench_out});
+      return 0;
+    } catch (const std::exception& e) {
+      Report(in->host, nullptr, 0, e.what());
+    }
+    return 1;
+  }
+  static int32_t Evaluate(const void* self, const fathom_stage_info* info) {
+    const auto* in = static_cast<const Instance<T>*>(self);
+    try {
+      if constexpr (HasConstEvaluate<T>::value)
+        in->plugin.Evaluate(StageInfo{info->t, info->t0, info->dt, info->step, info->stage});
       return 0;
     } catch (const std::exception& e) {
       Report(in->host, nullptr, 0, e.what());
@@ -180,6 +207,7 @@ const fathom_plugin_desc* Describe(const char* name, int kind, const char* versi
     d.configure = &Adapter<T>::Configure;
     d.reset = &Adapter<T>::Reset;
     d.step = &Adapter<T>::Step;
+    if constexpr (HasConstEvaluate<T>::value) d.evaluate = &Adapter<T>::Evaluate;
     d.finish = &Adapter<T>::Finish;
     d.state_size = &Adapter<T>::StateSize;
     d.save_state = &Adapter<T>::SaveState;
