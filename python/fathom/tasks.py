@@ -6,11 +6,12 @@ control rate, episode length and default domain randomization.
 
 | task | world | observation | action | reward | terminated |
 |---|---|---|---|---|---|
-| station_keeping | worlds/python/station_keeping.world: current (speed U(0, 0.3) m/s, direction U(-pi, pi)) and sensor noise randomized per episode | 13: position error to the target (NED, m), sin and cos of the yaw error, roll, pitch, body velocities u v w p q r (measured) | 4 in [-1, 1]: body wrench X Y Z N, scaled by 80 80 80 20 N / N m | -(|e_p|^2 + 0.5 e_yaw^2 + 0.1 |nu|^2) - 0.01 |a|^2 | |e_p| > 5 m or |roll|, |pitch| > 1 rad |
-| velocity_tracking | worlds/python/velocity_tracking.world | 14: u v w r, their commands, their errors, roll, pitch (measured) | 4 in [-1, 1]: X Y Z N, scaled by 80 80 80 20 | -(|nu_c - nu|^2 (u v w r)) - 0.1 (roll^2 + pitch^2) - 0.01 |a|^2 | |roll|, |pitch| > 1 rad |
+| station_keeping | worlds/python/station_keeping.world: current (speed U(0, 0.3) m/s, direction U(-pi, pi)) and sensor noise randomized per episode | 13: position error to the target (NED, m), sin and cos of the yaw error, roll, pitch, body velocities u v w p q r (measured) | 4 in [-1, 1]: body wrench X Y Z N, scaled by 80 80 80 20 N / N m | exp(-(|e_p|^2 + 0.5 e_yaw^2 + 0.1 |nu|^2)) - 0.01 |a|^2 | |e_p| > 5 m or |roll|, |pitch| > 1 rad |
+| velocity_tracking | worlds/python/velocity_tracking.world | 14: u v w r, their commands, their errors, roll, pitch (measured) | 4 in [-1, 1]: X Y Z N, scaled by 80 80 80 20 | exp(-4 |nu_c - nu|^2 (u v w r)) - 0.1 (roll^2 + pitch^2) - 0.01 |a|^2 | |roll|, |pitch| > 1 rad |
 | path_following | worlds/python/velocity_tracking.world | 8: signed cross-track error, sin and cos of the heading error to the path tangent, depth error, u v w r (measured) | 4 in [-1, 1]: X Y Z N | along-track speed - 2 cte^2 - 0.5 e_z^2 - 0.01 |a|^2 (per second) | cte > 5 m |
 
-Commands: velocity_tracking samples u U(-0.5, 0.5), v, w U(-0.3, 0.3) m/s, r U(-0.3, 0.3) rad/s
+Rewards are per control step; the first two are at most 1 (a positive reward for
+staying alive, so termination is never a way out). Commands: velocity_tracking samples u U(-0.5, 0.5), v, w U(-0.3, 0.3) m/s, r U(-0.3, 0.3) rad/s
 per episode; path_following a circle (radius 3 m) or a lawnmower (3 legs of 8 m, 3 m apart),
 chosen per episode, starting at the vehicle's start point.
 
@@ -139,7 +140,7 @@ class StationKeeping(Task):
 
     def reward(self, raw, a):
         e_p, e_yaw = self._errors(raw)
-        return -(np.sum(e_p**2, 1) + 0.5 * e_yaw**2 + 0.1 * np.sum(raw[:, 6:12]**2, 1)) - 0.01 * np.sum(a**2, 1)
+        return np.exp(-(np.sum(e_p**2, 1) + 0.5 * e_yaw**2 + 0.1 * np.sum(raw[:, 6:12]**2, 1))) - 0.01 * np.sum(a**2, 1)
 
     def terminated(self, raw):
         e_p, _ = self._errors(raw)
@@ -173,7 +174,7 @@ class VelocityTracking(Task):
 
     def reward(self, raw, a):
         e = self.cmd - self._vel(raw)
-        return -np.sum(e**2, 1) - 0.1 * np.sum(raw[:, 3:5]**2, 1) - 0.01 * np.sum(a**2, 1)
+        return np.exp(-4.0 * np.sum(e**2, 1)) - 0.1 * np.sum(raw[:, 3:5]**2, 1) - 0.01 * np.sum(a**2, 1)
 
     def terminated(self, raw):
         return (np.abs(raw[:, 3]) > 1.0) | (np.abs(raw[:, 4]) > 1.0)

@@ -1,0 +1,133 @@
+#!/usr/bin/python3
+"""Throughput of fathom.VectorEnv (issue 13's numbers; a benchmark, not a test).
+
+    PYTHONPATH=build/python /usr/bin/python3 bench/bench_vector_env.py [--step 0.001] [--seconds 2] [--quick]
+
+World: worlds/python/rov_thrusters.world (BlueROV2 Heavy, hydrodynamics, restoring,
+eight thrusters with first-order rotor dynamics), random thrust commands at 10 Hz.
+Reports, per N and thread count: vehicle-steps/s (physics steps x vehicles per wall
+second), the aggregate real-time factor (simulated vehicle-seconds per wall second),
+the speed-up from one thread to two, Python's share of VectorEnv.step() at N = 64, the
+per-vehicle-step cost of a 100-vehicle world against a one-vehicle world, and where a
+physics step's time goes (each plugin added in turn).
+"""
+import argparse
+import os
+import sys
+import tempfile
+import time
+
+import numpy as np
+
+ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), ".."))
+sys.path.insert(0, os.path.join(ROOT, "build", "python"))
+import fathom  # noqa: E402
+
+WORLD = os.path.join(ROOT, "worlds", "python", "rov_thrusters.world")
+URDF = os.path.join(ROOT, "models", "bluerov2_heavy", "bluerov2_heavy.urdf")
+
+
+def vector_rate(n, threads, step, seconds):
+    env = fathom.VectorEnv(WORLD, num_envs=n, action="thrust", control_rate=10, threads=threads,
+                           overrides={"physics.step": step}, max_episode_steps=10**9)
+    env.reset(seed=0)
+    rng = np.random.default_rng(0)
+    a = rng.uniform(-20, 20, (n, 8))
+    env.step(a)  # warm up
+    k, t0 = 0, time.perf_counter()
+    while time.perf_counter() - t0 < seconds:
+        env.step(a)
+        k += 1
+    wall = time.perf_counter() - t0
+    steps = k * env._core.period * n
+    return steps / wall, steps * step / wall, env
+
+
+def python_share(n, step, iters):
+    env = fathom.VectorEnv(WORLD, num_envs=n, action="thrust", control_rate=10, overrides={"physics.step": step},
+                           max_episode_steps=10**9)
+    env.reset(seed=0)
+    a = np.random.default_rng(0).uniform(-20, 20, (n, 8))
+    core = env._core
+    t_core = t_all = 0.0
+    for _ in range(iters):
+        t0 = time.perf_counter()
+        env.step(a)
+        t1 = time.perf_counter()
+        core.step()
+        t2 = time.perf_counter()
+        t_all += t1 - t0
+        t_core += t2 - t1
+    return max(0.0, (t_all - t_core) / t_all), t_all / iters, t_core / iters
+
+
+def world_with(n_vehicles, plugins, step, path):
+    rows = ['<?xml version="1.0"?>', '<world name="bench" seed="1">',
+            '  <physics step="%r" duration="3600"/>' % step]
+    for i in range(n_vehicles):
+        rows.append('  <vehicle name="rov%d" model="%s">' % (i, URDF))
+        rows.append('    <pose xyz="%g %g 2" rpy="0 0 0"/>' % (3.0 * (i % 10), 3.0 * (i // 10)))
+        rows += ["    " + p for p in plugins]
+        rows.append("  </vehicle>")
+    rows.append("</world>")
+    with open(path, "w") as f:
+        f.write("\n".join(rows) + "\n")
+    return path
+
+
+def world_step_cost(path, n_vehicles, seconds):
+    w = fathom.World(path)
+    for i in range(n_vehicles):
+        if "thrusters" in open(path).read():
+            w.set_thrust(i, np.full(8, 5.0))
+    w.step(100)
+    k, t0 = 0, time.perf_counter()
+    while time.perf_counter() - t0 < seconds:
+        w.step(200)
+        k += 200
+    return (time.perf_counter() - t0) / (k * n_vehicles)
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--step", type=float, default=0.001, help="physics step, s")
+    ap.add_argument("--seconds", type=float, default=2.0, help="wall seconds per measurement")
+    ap.add_argument("--sizes", default="1,64,256,1024")
+    args = ap.parse_args()
+    cores = os.cpu_count()
+    print("fathom.VectorEnv on %d cores, physics step %g s, thrust actions at 10 Hz" % (cores, args.step))
+    print("| N | threads | vehicle-steps/s | aggregate RTF (vehicle-s per s) | speed-up 1->2 threads |")
+    print("|---|---|---|---|---|")
+    for n in [int(s) for s in args.sizes.split(",")]:
+        r1, rtf1, _ = vector_rate(n, 1, args.step, args.seconds)
+        print("| %d | 1 | %.3g | %.0f | |" % (n, r1, rtf1))
+        if n > 1 and cores and cores > 1:
+            r2, rtf2, _ = vector_rate(n, 2, args.step, args.seconds)
+            print("| %d | 2 | %.3g | %.0f | %.2fx |" % (n, r2, rtf2, r2 / r1))
+        sys.stdout.flush()
+    share, t_all, t_core = python_share(64, args.step, 30)
+    print("\nN = 64: VectorEnv.step() %.3g ms, of which C++ (GIL released) %.3g ms: Python's share %.1f %%"
+          % (t_all * 1e3, t_core * 1e3, 100 * share))
+
+    d = tempfile.mkdtemp()
+    full = ['<plugin file="thrusters" command="thrust"/>', '<plugin file="hydrodynamics"/>', '<plugin file="restoring"/>']
+    c1 = world_step_cost(world_with(1, full, args.step, os.path.join(d, "one.world")), 1, args.seconds)
+    c100 = world_step_cost(world_with(100, full, args.step, os.path.join(d, "hundred.world")), 100, args.seconds)
+    print("\nper vehicle-step: 1 vehicle %.3g us, 100 vehicles in one world %.3g us (%.2fx)"
+          % (c1 * 1e6, c100 * 1e6, c100 / c1))
+
+    print("\nwhere a physics step goes (one vehicle, World.step):")
+    print("| configuration | us per step | added |")
+    print("|---|---|---|")
+    prev = None
+    for label, plugins in [("rigid body only (Bullet + host solve)", []),
+                           ("+ hydrodynamics", full[1:2]),
+                           ("+ restoring", full[1:3]),
+                           ("+ thrusters (8, rotor dynamics)", full)]:
+        c = world_step_cost(world_with(1, plugins, args.step, os.path.join(d, "p.world")), 1, args.seconds)
+        print("| %s | %.3g | %s |" % (label, c * 1e6, "" if prev is None else "%.3g" % ((c - prev) * 1e6)))
+        prev = c
+
+
+if __name__ == "__main__":
+    main()
