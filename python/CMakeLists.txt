@@ -31,6 +31,22 @@ target_compile_options(_fathom PRIVATE -Wall -Wextra)
 set_target_properties(_fathom PROPERTIES LIBRARY_OUTPUT_DIRECTORY "${FATHOM_PY_DIR}")
 add_dependencies(_fathom ${FATHOM_PLUGINS})
 
+# The `python` controller plugin (<plugin file="python" module=... class=...>):
+# fathom_python.so, not linked to libpython, and its CPython half in
+# plugins/python/fathom_python_impl.so (python/plugin/python_plugin.cc says why).
+fathom_add_plugin(python_plugin plugin/python_plugin.cc)
+set_target_properties(python_plugin PROPERTIES OUTPUT_NAME fathom_python)
+target_link_libraries(python_plugin PRIVATE ${CMAKE_DL_LIBS})
+target_compile_definitions(python_plugin PRIVATE
+  FATHOM_LIBPYTHON="libpython${Python_VERSION_MAJOR}.${Python_VERSION_MINOR}.so.1.0")
+add_library(fathom_python_impl MODULE plugin/python_impl.cc)
+target_include_directories(fathom_python_impl PRIVATE ${Python_INCLUDE_DIRS})
+set_target_properties(fathom_python_impl PROPERTIES PREFIX "" CXX_VISIBILITY_PRESET hidden
+                      LIBRARY_OUTPUT_DIRECTORY "${FATHOM_PLUGIN_OUTPUT_DIR}/python")
+add_dependencies(python_plugin fathom_python_impl)
+install(TARGETS python_plugin LIBRARY DESTINATION ${FATHOM_INSTALL_PLUGIN_DIR})
+install(TARGETS fathom_python_impl LIBRARY DESTINATION ${FATHOM_INSTALL_PLUGIN_DIR}/python)
+
 # The pure-Python part, copied next to the extension at build time.
 file(GLOB FATHOM_PY_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/fathom/*.py")
 set(FATHOM_PY_COPIES "")
@@ -40,7 +56,7 @@ foreach(src IN LISTS FATHOM_PY_SOURCES)
                      DEPENDS "${src}" VERBATIM)
   list(APPEND FATHOM_PY_COPIES "${FATHOM_PY_DIR}/${name}")
 endforeach()
-add_custom_target(fathom_python ALL DEPENDS ${FATHOM_PY_COPIES} _fathom)
+add_custom_target(fathom_python ALL DEPENDS ${FATHOM_PY_COPIES} _fathom python_plugin)
 
 if(CMAKE_INSTALL_PREFIX STREQUAL "/usr")
   set(FATHOM_PY_INSTALL_DIR "lib/python3/dist-packages")
@@ -59,6 +75,6 @@ if(FATHOM_BUILD_TESTS AND NOT FATHOM_NUMPY_MISSING)
     set(FATHOM_PY_TEST_CMD -m pytest -q -p no:cacheprovider "${CMAKE_CURRENT_SOURCE_DIR}/tests")
   endif()
   add_test(NAME python_module COMMAND ${Python_EXECUTABLE} ${FATHOM_PY_TEST_CMD} WORKING_DIRECTORY "${CMAKE_SOURCE_DIR}")
-  set_tests_properties(python_module PROPERTIES ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;FATHOM_SOURCE_DIR=${CMAKE_SOURCE_DIR}"
+  set_tests_properties(python_module PROPERTIES ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;FATHOM_SOURCE_DIR=${CMAKE_SOURCE_DIR};FATHOM_EXE=$<TARGET_FILE:fathom>"
                        TIMEOUT 600)
 endif()
