@@ -150,6 +150,11 @@ class VectorEnv:
                                  np.broadcast_to(sa.high, (self.num_envs,) + sa.shape),
                                  (self.num_envs,) + sa.shape)
         self._obs = np.zeros((self.num_envs,) + so.shape) if task is not None else None
+        self._reward = np.zeros(self.num_envs)
+        self._terminated = np.zeros(self.num_envs, dtype=bool)
+        self._truncated = np.zeros(self.num_envs, dtype=bool)
+        self._done = np.zeros(self.num_envs, dtype=bool)
+        self._tmp = np.zeros(self.num_envs, dtype=bool)
 
     # ---------------------------------------------------------------- internals
     def _reset_envs(self, ids, seeds=None):
@@ -209,15 +214,18 @@ class VectorEnv:
         self._elapsed += 1
         failed = self._core.failed
         obs = self._observe()
+        # Raw mode reuses its result arrays: a step allocates no numpy buffer.
+        terminated, truncated, done = self._terminated, self._truncated, self._done
+        np.equal(failed, 1, out=terminated)
         if self.task is not None:
             reward = self.task.reward(self._raw_obs, a)
-            terminated = self.task.terminated(self._raw_obs) | (failed == 1)
+            terminated |= self.task.terminated(self._raw_obs)
         else:
-            reward = np.zeros(self.num_envs)
-            terminated = failed == 1
-        truncated = (self._elapsed >= self.max_episode_steps) | (failed == 2)
+            reward = self._reward
+        np.greater_equal(self._elapsed, self.max_episode_steps, out=truncated)
+        truncated |= np.equal(failed, 2, out=self._tmp)
         info = {}
-        done = terminated | truncated
+        np.logical_or(terminated, truncated, out=done)
         if done.any():
             ids = np.flatnonzero(done)
             final_obs = [None] * self.num_envs

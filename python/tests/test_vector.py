@@ -44,6 +44,25 @@ class RawEnv(unittest.TestCase):
         with self.assertRaises(fathom.InputError):
             env.step(np.zeros((4, 3)))
 
+    def test_no_per_step_allocation(self):
+        import tracemalloc
+        n = 256
+        env = fathom.VectorEnv(THRUST, num_envs=n, action="thrust", max_episode_steps=10**6)
+        env.reset(seed=0)
+        a = np.full((n, 8), 3.0)
+        first = env.step(a)
+        tracemalloc.start()
+        try:
+            for _ in range(20):
+                out = env.step(a)
+            peak = tracemalloc.get_traced_memory()[1]
+        finally:
+            tracemalloc.stop()
+        # numpy reports its buffers to tracemalloc: one (n, 12) copy would be 24 kB
+        self.assertLess(peak, n * 12 * 8 // 4)
+        for x, y in zip(first[:4], out[:4]):
+            self.assertIs(x, y)  # obs, reward, terminated, truncated: the same arrays every step
+
     def test_env_i_is_a_world_with_its_seed(self):
         env = fathom.VectorEnv(THRUST, num_envs=3, action="thrust", control_rate=10)
         obs, info = env.reset(seed=11)
