@@ -24,9 +24,13 @@ if(FATHOM_NUMPY_MISSING)
 endif()
 
 set(FATHOM_PY_DIR "${CMAKE_BINARY_DIR}/python/fathom")
+# The vector environment's C++ core (no Python): the module and bench/bench_vector_env link it.
+add_library(fathom_vector_env STATIC src/vector_env.cc)
+fathom_layer(fathom_vector_env python PUBLIC)
+target_link_libraries(fathom_vector_env PUBLIC fathom_sim Threads::Threads)
+target_compile_options(fathom_vector_env PRIVATE -Wall -Wextra)
 pybind11_add_module(_fathom src/module.cc)
-fathom_layer(_fathom python PRIVATE)
-target_link_libraries(_fathom PRIVATE fathom_sim Threads::Threads)
+target_link_libraries(_fathom PRIVATE fathom_vector_env)
 target_compile_options(_fathom PRIVATE -Wall -Wextra)
 set_target_properties(_fathom PROPERTIES LIBRARY_OUTPUT_DIRECTORY "${FATHOM_PY_DIR}")
 add_dependencies(_fathom ${FATHOM_PLUGINS})
@@ -77,4 +81,16 @@ if(FATHOM_BUILD_TESTS AND NOT FATHOM_NUMPY_MISSING)
   add_test(NAME python_module COMMAND ${Python_EXECUTABLE} ${FATHOM_PY_TEST_CMD} WORKING_DIRECTORY "${CMAKE_SOURCE_DIR}")
   set_tests_properties(python_module PROPERTIES ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;FATHOM_SOURCE_DIR=${CMAKE_SOURCE_DIR};FATHOM_EXE=$<TARGET_FILE:fathom>"
                        TIMEOUT 600)
+endif()
+
+# bench/bench_vector_env.cc: the vector environment's C++ core without Python
+# (built here, with the target it measures; Google Benchmark as in bench/).
+if(FATHOM_BUILD_BENCH)
+  find_package(benchmark QUIET)
+  if(benchmark_FOUND)
+    add_executable(bench_vector_env "${CMAKE_SOURCE_DIR}/bench/bench_vector_env.cc")
+    target_link_libraries(bench_vector_env PRIVATE fathom_vector_env benchmark::benchmark)
+    target_compile_definitions(bench_vector_env PRIVATE FATHOM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+    add_dependencies(bench_vector_env ${FATHOM_PLUGINS})
+  endif()
 endif()

@@ -5,10 +5,11 @@
 //              Python-side ideal controllers (set_wrench / set_thrust, through
 //              the engine's external commands) and Python controllers called in
 //              the controllers phase of the step (the engine's controller hook).
-//   VecEnv     N running states of one compiled model (or of per-env models when
-//              values are randomized), stepped in C++ across threads with the
-//              GIL released; observations and actions are numpy views of
-//              buffers this object owns (zero-copy, no per-step allocation).
+//   VecEnv     python/src/vector_env.h's VectorEnvCore: N running states of
+//              one compiled model (or per-env models when values are
+//              randomized), stepped in C++ across threads with the GIL
+//              released; observations and actions are numpy views of buffers
+//              it owns (zero-copy, no per-step allocation).
 //
 // Errors: InputError (bad world, override, argument) -> fathom.InputError (a
 // ValueError), DivergedError -> fathom.DivergedError, PluginRuntimeError ->
@@ -22,17 +23,12 @@
 
 #include <algorithm>
 #include <array>
-#include <atomic>
-#include <chrono>
 #include <cmath>
-#include <condition_variable>
 #include <cstring>
 #include <functional>
 #include <map>
 #include <memory>
-#include <mutex>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include "sim/error.h"
@@ -40,31 +36,16 @@
 #include "sim/plugin_loader.h"
 #include "sim/simulation.h"
 #include "sim/world_loader.h"
+#include "python/src/vector_env.h"
 
 namespace py = pybind11;
 
 namespace fathom {
 namespace {
 
-using Overrides = std::vector<std::pair<std::string, std::string>>;
-
-// One loader for the process: it caches the dlopened libraries; compiled
-// models keep their libraries alive on their own. Guarded: VecEnv compiles
-// per-env models from worker threads.
-std::mutex& LoaderMutex() {
-  static std::mutex m;
-  return m;
-}
-PluginLoader& Loader() {
-  static PluginLoader loader;
-  return loader;
-}
-
 WorldSpec LoadSpec(const std::string& path, const Overrides& overrides, const py::object& seed,
                    const py::object& duration) {
-  std::vector<SetOverride> sets;
-  for (const auto& [k, v] : overrides) sets.push_back({k, v});
-  WorldSpec spec = LoadWorldFile(path, sets);
+  WorldSpec spec = LoadWorld(path, overrides);
   if (!seed.is_none()) spec.seed = seed.cast<uint64_t>();
   if (!duration.is_none()) {
     const double d = duration.cast<double>();
@@ -72,11 +53,6 @@ WorldSpec LoadSpec(const std::string& path, const Overrides& overrides, const py
     spec.duration = d;
   }
   return spec;
-}
-
-std::shared_ptr<const Model> CompileLocked(const WorldSpec& spec) {
-  std::lock_guard<std::mutex> lock(LoaderMutex());
-  return Model::Compile(spec, &Loader());
 }
 
 // DOF words of dofs="..." (sim/model.cc's table), to wrench indices X Y Z K M N.
@@ -164,7 +140,7 @@ class World {
  public:
   World(const std::string& path, const py::object& seed, const Overrides& overrides, const py::object& duration) {
     const WorldSpec spec = LoadSpec(path, overrides, seed, duration);
-    sim_ = std::make_unique<Simulation>(CompileLocked(spec), spec.seed);
+    sim_ = std::make_unique<Simulation>(CompileShared(spec), spec.seed);
     Init();
   }
   explicit World(std::unique_ptr<Simulation> sim) : sim_(std::move(sim)) { Init(); }
@@ -359,246 +335,6 @@ class World {
   std::vector<PyController> controllers_;
 };
 
-// ---------------------------------------------------------------- thread pool
-
-// Runs fn(chunk) for chunk = 0..T-1, chunk 0 on the calling thread, the others
-// on persistent workers; returns when all are done.
-class Pool {
- public:
-  explicit Pool(int threads) {
-    for (int t = 1; t < threads; ++t) workers_.emplace_back([this, t] { Work(t); });
-  }
-  ~Pool() {
-    {
-      std::lock_guard<std::mutex> l(m_);
-      stop_ = true;
-      ++generation_;
-    }
-    cv_.notify_all();
-    for (auto& w : workers_) w.join();
-  }
-  int size() const { return static_cast<int>(workers_.size()) + 1; }
-  void Run(const std::function<void(int)>& fn) {
-    if (workers_.empty()) {
-      fn(0);
-      return;
-    }
-    {
-      std::lock_guard<std::mutex> l(m_);
-      fn_ = &fn;
-      pending_ = static_cast<int>(workers_.size());
-      ++generation_;
-    }
-    cv_.notify_all();
-    fn(0);
-    std::unique_lock<std::mutex> l(m_);
-    done_.wait(l, [this] { return pending_ == 0; });
-    fn_ = nullptr;
-  }
-
- private:
-  void Work(int t) {
-    uint64_t seen = 0;
-    for (;;) {
-      const std::function<void(int)>* fn;
-      {
-        std::unique_lock<std::mutex> l(m_);
-        cv_.wait(l, [&] { return generation_ != seen; });
-        seen = generation_;
-        if (stop_) return;
-        fn = fn_;
-      }
-      (*fn)(t);
-      std::lock_guard<std::mutex> l(m_);
-      if (--pending_ == 0) done_.notify_one();
-    }
-  }
-  std::vector<std::thread> workers_;
-  std::mutex m_;
-  std::condition_variable cv_, done_;
-  const std::function<void(int)>* fn_ = nullptr;
-  int pending_ = 0;
-  uint64_t generation_ = 0;
-  bool stop_ = false;
-};
-
-// ---------------------------------------------------------------- VecEnv
-
-// N running states; every env's vehicle `vehicle` is driven by the actions
-// (mode "wrench": 6 per env for the claimed DOFs, "thrust": one per thruster,
-// "none": no actions), `period` physics steps per step().
-class VecEnv {
- public:
-  VecEnv(const std::string& path, const Overrides& overrides, int num_envs, const std::string& vehicle,
-         const std::string& action, const py::object& dofs, double control_rate, int threads, bool measured)
-      : path_(path), overrides_(overrides), n_(num_envs), measured_(measured) {
-    if (num_envs < 1) throw InputError("num_envs: expected >= 1, got " + std::to_string(num_envs));
-    const WorldSpec spec = LoadSpec(path, overrides, py::none(), py::none());
-    base_ = CompileLocked(spec);
-    dt_ = spec.step;
-    sims_.resize(static_cast<size_t>(n_));
-    models_.assign(static_cast<size_t>(n_), base_);
-    sims_[0] = std::make_unique<Simulation>(base_, spec.seed);
-    vehicle_ = -1;
-    for (int i = 0; i < sims_[0]->num_vehicles(); ++i)
-      if (vehicle.empty() ? i == 0 : sims_[0]->vehicle_name(i) == vehicle) vehicle_ = i;
-    if (vehicle_ < 0) throw InputError(path + ": no vehicle '" + vehicle + "'");
-    owned_ = ParseDofs(dofs);
-    if (action == "wrench") {
-      action_dim_ = 6;
-    } else if (action == "thrust") {
-      action_dim_ = sims_[0]->signal_size(vehicle_, "thruster_cmd");
-      if (action_dim_ <= 0)
-        throw InputError(path + ": action \"thrust\" needs thrusters on vehicle '" + sims_[0]->vehicle_name(vehicle_) +
-                         "' (<plugin file=\"thrusters\"/>)");
-    } else if (action == "none") {
-      action_dim_ = 0;
-    } else {
-      throw InputError("action: expected \"wrench\", \"thrust\" or \"none\", got \"" + action + "\"");
-    }
-    thrust_ = action == "thrust";
-    period_ = control_rate > 0 ? std::max<uint64_t>(1, static_cast<uint64_t>(std::llround(1.0 / (control_rate * dt_)))) : 1;
-    {
-      py::gil_scoped_release release;
-      for (int i = 1; i < n_; ++i) sims_[static_cast<size_t>(i)] = std::make_unique<Simulation>(base_, spec.seed);
-    }
-    const int hw = std::max(1u, std::thread::hardware_concurrency());
-    const int t = threads > 0 ? threads : hw;
-    pool_ = std::make_unique<Pool>(std::max(1, std::min(t, n_)));
-    obs_.assign(static_cast<size_t>(n_) * FATHOM_STATE_SIZE, 0.0);
-    actions_.assign(static_cast<size_t>(n_) * static_cast<size_t>(std::max(action_dim_, 1)), 0.0);
-    time_.assign(static_cast<size_t>(n_), 0.0);
-    failed_.assign(static_cast<size_t>(n_), 0);
-    errors_.assign(static_cast<size_t>(n_), std::string());
-    for (int i = 0; i < n_; ++i) Observe(i);
-  }
-
-  int num_envs() const { return n_; }
-  int action_dim() const { return action_dim_; }
-  int threads() const { return pool_->size(); }
-  uint64_t period() const { return period_; }
-  double dt() const { return dt_; }
-  Simulation& sim(int i) { return *sims_.at(static_cast<size_t>(i)); }
-
-  // Resets the envs in `which` to `seeds` (one per env in `which`); an env
-  // with a non-empty override list gets its own model compiled with the base
-  // overrides then those, an env with none the shared model.
-  void Reset(const std::vector<int>& which, const std::vector<uint64_t>& seeds, const std::vector<Overrides>& per_env) {
-    if (seeds.size() != which.size() || (!per_env.empty() && per_env.size() != which.size()))
-      throw InputError("reset: one seed (and one override list) per env");
-    for (int i : which)
-      if (i < 0 || i >= n_) throw py::index_error("env " + std::to_string(i) + " out of range");
-    std::vector<std::string> errors(which.size());
-    {
-      py::gil_scoped_release release;
-      const int T = pool_->size();
-      pool_->Run([&](int t) {
-        for (size_t k = static_cast<size_t>(t); k < which.size(); k += static_cast<size_t>(T)) {
-          const size_t i = static_cast<size_t>(which[k]);
-          try {
-            const Overrides* extra = per_env.empty() ? nullptr : &per_env[k];
-            if (extra && !extra->empty()) {
-              Overrides all = overrides_;
-              all.insert(all.end(), extra->begin(), extra->end());
-              std::vector<SetOverride> sets;
-              for (const auto& [p, v] : all) sets.push_back({p, v});
-              WorldSpec spec = LoadWorldFile(path_, sets);
-              models_[i] = CompileLocked(spec);
-              sims_[i] = std::make_unique<Simulation>(models_[i], seeds[k]);
-            } else if (models_[i] != base_) {
-              models_[i] = base_;
-              sims_[i] = std::make_unique<Simulation>(base_, seeds[k]);
-            } else {
-              sims_[i]->Reset(seeds[k]);
-            }
-            failed_[i] = 0;
-            errors_[i].clear();
-            Observe(static_cast<int>(i));
-          } catch (const std::exception& e) {
-            errors[k] = e.what();
-          }
-        }
-      });
-    }
-    for (size_t k = 0; k < which.size(); ++k)
-      if (!errors[k].empty()) throw InputError("env " + std::to_string(which[k]) + ": " + errors[k]);
-  }
-
-  // One control step of every env: the actions (actions_ buffer) held for
-  // `period` physics steps. An env that diverges or whose plugin fails stops
-  // there, with failed() set and its message in error(i).
-  void Step() {
-    py::gil_scoped_release release;
-    const int T = pool_->size();
-    pool_->Run([&](int t) {
-      const int lo = static_cast<int>(static_cast<int64_t>(n_) * t / T);
-      const int hi = static_cast<int>(static_cast<int64_t>(n_) * (t + 1) / T);
-      for (int i = lo; i < hi; ++i) StepOne(i);
-    });
-  }
-
-  double* obs() { return obs_.data(); }
-  double* actions() { return actions_.data(); }
-  double* times() { return time_.data(); }
-  unsigned char* failed() { return failed_.data(); }
-  const std::string& error(int i) const { return errors_.at(static_cast<size_t>(i)); }
-
- private:
-  void StepOne(int i) {
-    Simulation& s = *sims_[static_cast<size_t>(i)];
-    if (failed_[static_cast<size_t>(i)]) return;
-    const double* a = actions_.data() + static_cast<size_t>(i) * static_cast<size_t>(std::max(action_dim_, 1));
-    try {
-      if (action_dim_ > 0) {
-        if (thrust_) {
-          s.SetExternalThrust(vehicle_, a, action_dim_);
-        } else {
-          bool own[6];
-          std::copy(owned_.begin(), owned_.end(), own);
-          s.SetExternalWrench(vehicle_, own, a);
-        }
-      }
-      for (uint64_t k = 0; k < period_; ++k)
-        if (!s.Step()) {
-          failed_[static_cast<size_t>(i)] = 2;  // the world's duration reached
-          errors_[static_cast<size_t>(i)] = "the world's duration was reached";
-          break;
-        }
-    } catch (const std::exception& e) {
-      failed_[static_cast<size_t>(i)] = 1;
-      errors_[static_cast<size_t>(i)] = e.what();
-    }
-    Observe(i);
-  }
-  void Observe(int i) {
-    Simulation& s = *sims_[static_cast<size_t>(i)];
-    double* o = obs_.data() + static_cast<size_t>(i) * FATHOM_STATE_SIZE;
-    if (measured_)
-      std::memcpy(o, s.signal(vehicle_, FATHOM_SIG_STATE_MEAS), sizeof(double) * FATHOM_STATE_SIZE);
-    else
-      s.CurrentState(vehicle_, o);
-    time_[static_cast<size_t>(i)] = s.time();
-  }
-
-  std::string path_;
-  Overrides overrides_;
-  int n_;
-  bool measured_;
-  std::shared_ptr<const Model> base_;
-  std::vector<std::shared_ptr<const Model>> models_;
-  std::vector<std::unique_ptr<Simulation>> sims_;
-  int vehicle_ = 0;
-  std::array<bool, 6> owned_{};
-  int action_dim_ = 6;
-  bool thrust_ = false;
-  uint64_t period_ = 1;
-  double dt_ = 0.001;
-  std::unique_ptr<Pool> pool_;
-  std::vector<double> obs_, actions_, time_;
-  std::vector<unsigned char> failed_;
-  std::vector<std::string> errors_;
-};
-
 // A numpy view of a buffer owned by `owner` (kept alive by the array).
 template <class T>
 py::array View(T* data, std::vector<py::ssize_t> shape, py::handle owner, bool writeable) {
@@ -660,37 +396,45 @@ PYBIND11_MODULE(_fathom, m) {
         return v;
       });
 
-  py::class_<VecEnv>(m, "VecEnv")
-      .def(py::init<const std::string&, const Overrides&, int, const std::string&, const std::string&, const py::object&,
-                    double, int, bool>(),
+  py::class_<VectorEnvCore>(m, "VecEnv")
+      .def(py::init([](const std::string& path, const Overrides& overrides, int num_envs, const std::string& vehicle,
+                       const std::string& action, const py::object& dofs, double control_rate, int threads,
+                       bool measured) {
+             const std::array<bool, 6> owned = ParseDofs(dofs);
+             py::gil_scoped_release release;
+             return std::make_unique<VectorEnvCore>(path, overrides, num_envs, vehicle, action, owned, control_rate,
+                                                    threads, measured);
+           }),
            py::arg("path"), py::arg("overrides"), py::arg("num_envs"), py::arg("vehicle"), py::arg("action"),
            py::arg("dofs"), py::arg("control_rate"), py::arg("threads"), py::arg("measured"))
-      .def("reset", &VecEnv::Reset, py::arg("which"), py::arg("seeds"), py::arg("overrides") = std::vector<Overrides>{})
-      .def("step", &VecEnv::Step)
-      .def("error", &VecEnv::error)
-      .def("state_bytes", [](VecEnv& e, int i) {
+      .def("reset", &VectorEnvCore::Reset, py::arg("which"), py::arg("seeds"),
+           py::arg("overrides") = std::vector<Overrides>{}, py::call_guard<py::gil_scoped_release>())
+      .def("step", &VectorEnvCore::Step, py::call_guard<py::gil_scoped_release>())
+      .def("error", &VectorEnvCore::error)
+      .def("state_bytes", [](VectorEnvCore& e, int i) {
+        if (i < 0 || i >= e.num_envs()) throw py::index_error("env " + std::to_string(i) + " out of range");
         const std::vector<unsigned char> b = e.sim(i).SaveState();
         return py::bytes(reinterpret_cast<const char*>(b.data()), b.size());
       })
-      .def_property_readonly("num_envs", &VecEnv::num_envs)
-      .def_property_readonly("action_dim", &VecEnv::action_dim)
-      .def_property_readonly("threads", &VecEnv::threads)
-      .def_property_readonly("period", &VecEnv::period)
-      .def_property_readonly("dt", &VecEnv::dt)
+      .def_property_readonly("num_envs", &VectorEnvCore::num_envs)
+      .def_property_readonly("action_dim", &VectorEnvCore::action_dim)
+      .def_property_readonly("threads", &VectorEnvCore::threads)
+      .def_property_readonly("period", &VectorEnvCore::period)
+      .def_property_readonly("dt", &VectorEnvCore::dt)
       .def_property_readonly("obs", [](py::object self) {
-        VecEnv& e = self.cast<VecEnv&>();
+        VectorEnvCore& e = self.cast<VectorEnvCore&>();
         return View(e.obs(), {e.num_envs(), FATHOM_STATE_SIZE}, self, false);
       })
       .def_property_readonly("actions", [](py::object self) {
-        VecEnv& e = self.cast<VecEnv&>();
+        VectorEnvCore& e = self.cast<VectorEnvCore&>();
         return View(e.actions(), {e.num_envs(), std::max(e.action_dim(), 1)}, self, true);
       })
       .def_property_readonly("times", [](py::object self) {
-        VecEnv& e = self.cast<VecEnv&>();
+        VectorEnvCore& e = self.cast<VectorEnvCore&>();
         return View(e.times(), {e.num_envs()}, self, false);
       })
       .def_property_readonly("failed", [](py::object self) {
-        VecEnv& e = self.cast<VecEnv&>();
+        VectorEnvCore& e = self.cast<VectorEnvCore&>();
         return View(e.failed(), {e.num_envs()}, self, false);
       });
 }
