@@ -43,22 +43,35 @@ def vector_rate(n, threads, step, seconds):
     return steps / wall, steps * step / wall, env
 
 
-def python_share(n, step, iters):
-    env = fathom.VectorEnv(WORLD, num_envs=n, action="thrust", control_rate=10, overrides={"physics.step": step},
-                           max_episode_steps=10**9)
-    env.reset(seed=0)
-    a = np.random.default_rng(0).uniform(-20, 20, (n, 8))
-    core = env._core
-    t_core = t_all = 0.0
-    for _ in range(iters):
+class _TimedCore:
+    """Delegates to the C++ core, timing its step() inside VectorEnv.step()."""
+
+    def __init__(self, core):
+        self._c, self.t = core, 0.0
+
+    def step(self):
         t0 = time.perf_counter()
+        self._c.step()
+        self.t += time.perf_counter() - t0
+
+    def __getattr__(self, name):
+        return getattr(self._c, name)
+
+
+def python_share(n, step, iters, task=None):
+    kw = dict(task=task) if task else dict(world=WORLD, action="thrust", control_rate=10)
+    env = fathom.VectorEnv(num_envs=n, overrides={"physics.step": step}, max_episode_steps=10**9, **kw)
+    env.reset(seed=0)
+    a = np.random.default_rng(0).uniform(-1 if task else -20, 1 if task else 20,
+                                         (n,) + env.single_action_space.shape)
+    env.step(a)
+    timed = _TimedCore(env._core)
+    env._core = timed
+    t0 = time.perf_counter()
+    for _ in range(iters):
         env.step(a)
-        t1 = time.perf_counter()
-        core.step()
-        t2 = time.perf_counter()
-        t_all += t1 - t0
-        t_core += t2 - t1
-    return max(0.0, (t_all - t_core) / t_all), t_all / iters, t_core / iters
+    t_all = time.perf_counter() - t0
+    return (t_all - timed.t) / t_all, t_all / iters, timed.t / iters
 
 
 def world_with(n_vehicles, plugins, step, path):
@@ -105,9 +118,10 @@ def main():
             r2, rtf2, _ = vector_rate(n, 2, args.step, args.seconds)
             print("| %d | 2 | %.3g | %.0f | %.2fx |" % (n, r2, rtf2, r2 / r1))
         sys.stdout.flush()
-    share, t_all, t_core = python_share(64, args.step, 30)
-    print("\nN = 64: VectorEnv.step() %.3g ms, of which C++ (GIL released) %.3g ms: Python's share %.1f %%"
-          % (t_all * 1e3, t_core * 1e3, 100 * share))
+    for task in (None, "velocity_tracking"):
+        share, t_all, t_core = python_share(64, args.step, 30, task)
+        print("\nN = 64, %s: VectorEnv.step() %.3g ms, of which C++ (GIL released) %.3g ms: Python's share %.2f %%"
+              % (task or "raw thrust actions", t_all * 1e3, t_core * 1e3, 100 * share))
 
     d = tempfile.mkdtemp()
     full = ['<plugin file="thrusters" command="thrust"/>', '<plugin file="hydrodynamics"/>', '<plugin file="restoring"/>']
