@@ -43,7 +43,7 @@
 // every case's velocities do several times. There a 4th-order method's error
 // loses an order, and on these cases, whose RK4 errors are tiny (1e-9 .. 1e-7 at
 // 10 ms), those few steps dominate: textbook RK4 on the reference's own ODE
-// measures 1.8 to 3.8 (Reference6Dof.TextbookRk4MeetsTheTargets prints it). So
+// measures 1.8 to 3.8 (IntegratorReference.TextbookRk4MeetsTheTargets prints it). So
 // each case's "smooth" variant sets every quadratic coefficient of the model to
 // zero (hydrodynamics world-file overrides, e.g. xUabsU="0", the reference
 // likewise) and keeps everything else: added mass, C_A, linear damping,
@@ -429,7 +429,7 @@ const std::vector<double> kTableSteps = {0.001, 0.005, 0.01, 0.02};
 
 // ================================================================== the reference
 
-TEST(Reference6Dof, ReadsTheModelsAsTheirUrdfsSay) {
+TEST(IntegratorReference, ReadsTheModelsAsTheirUrdfsSay) {
   // BlueROV2 Heavy: 11.5 kg, CoG at the origin, diagonal coefficients (its URDF's
   // base_link <inertial> and Hydrodynamics / fathom::Restoring blocks).
   const ref::UrdfVehicle b = ref::ReadUrdf(BlueRov());
@@ -470,7 +470,7 @@ TEST(Reference6Dof, ReadsTheModelsAsTheirUrdfsSay) {
   EXPECT_EQ(ms.M_A, mc.M_A);
 }
 
-TEST(Reference6Dof, ToleranceIsFarBelowTheTarget) {
+TEST(IntegratorReference, ToleranceIsFarBelowTheTarget) {
   // rk8pd at rtol 1e-10 against 1e-12: the reference's own error is negligible
   // next to 1e-3 and next to the RK4 errors the order is measured from.
   std::vector<Case> cases = TrajectoryCases();
@@ -497,7 +497,7 @@ TEST(Reference6Dof, ToleranceIsFarBelowTheTarget) {
   EXPECT_LT(Drift(energy), 1e-10);
 }
 
-TEST(Reference6Dof, TextbookRk4MeetsTheTargets) {
+TEST(IntegratorReference, TextbookRk4MeetsTheTargets) {
   // Classical RK4 on the reference's ODE, the forcing at stage times: what a
   // correct 4th-order integrator achieves on these cases, so a target missed by
   // fathom is fathom's. It also shows why the order is measured on the smooth
