@@ -69,6 +69,10 @@ else()
 endif()
 install(TARGETS _fathom LIBRARY DESTINATION "${FATHOM_PY_INSTALL_DIR}/fathom")
 install(FILES ${FATHOM_PY_SOURCES} DESTINATION "${FATHOM_PY_INSTALL_DIR}/fathom")
+# The tasks' worlds and the vehicle they use (fathom.tasks finds <prefix>/share/fathom).
+install(DIRECTORY "${CMAKE_SOURCE_DIR}/worlds/python" DESTINATION "${CMAKE_INSTALL_DATADIR}/fathom/worlds"
+        PATTERN "heading_python.world" EXCLUDE)  # needs examples/ (source tree only)
+install(DIRECTORY "${CMAKE_SOURCE_DIR}/models/bluerov2_heavy" DESTINATION "${CMAKE_INSTALL_DATADIR}/fathom/models")
 
 if(FATHOM_BUILD_TESTS AND NOT FATHOM_NUMPY_MISSING)
   # pytest (Debian's python3-pytest) when importable, else the standard library's unittest.

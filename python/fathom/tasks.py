@@ -23,14 +23,13 @@ import numpy as np
 
 from . import _fathom
 
-_WORLDS = None
-
-
 def _world(name):
     import os
     here = os.path.dirname(os.path.abspath(__file__))
+    # the source tree (FATHOM_SOURCE_DIR, or the build tree's parent), then the
+    # install prefix's share/fathom (<prefix>/lib/python3.X/dist-packages/fathom)
     for root in (os.environ.get("FATHOM_SOURCE_DIR"), os.path.join(here, "..", "..", ".."),
-                 os.path.join(here, "..", ".."), os.path.join(here, "share")):
+                 os.path.join(here, "..", ".."), os.path.join(here, "..", "..", "..", "..", "share", "fathom")):
         if root:
             p = os.path.join(root, "worlds", "python", name)
             if os.path.exists(p):
