@@ -107,6 +107,7 @@ struct Simulation::VehicleRun {
   Eigen::Vector4d q0, q, dq_sum;
   math::Vector6d nu0, nu, dnu_sum;
   double saved[12 + 6 + 6 + 36];
+  double before[6];  // the wrench before a world plugin's stage evaluation
   struct Column {
     std::string name;
     const double* value;
@@ -645,10 +646,10 @@ void Simulation::EvaluateEnvironment(double t, int stage) {
     if (p->kind() != FATHOM_KIND_ENVIRONMENT) continue;
     const bool staged = vehicles_.empty() ? false : vehicles_[0]->sources[j].staged;
     for (auto& v : vehicles_)
-      if (v->rk4) std::memcpy(v->saved, v->wrench, 6 * sizeof(double));
+      if (v->rk4) std::memcpy(v->before, v->wrench, sizeof v->before);
     if (staged) p->Evaluate(t, step_, stage);
     for (auto& v : vehicles_)
-      if (v->rk4) add(*v, j, staged, v->saved);
+      if (v->rk4) add(*v, j, staged, v->before);
     ++j;
   }
   double before[6];
