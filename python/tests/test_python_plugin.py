@@ -79,6 +79,16 @@ class PythonPlugin(unittest.TestCase):
             fathom.World(p)
         self.assertIn("NoSuchClass", str(cm.exception))
 
+    def test_in_a_vector_env_on_threads(self):
+        env = fathom.VectorEnv(WORLD, num_envs=4, action="none", threads=2, max_episode_steps=10**6)
+        env.reset(seed=3)
+        for _ in range(20):
+            obs, *_ = env.step(np.zeros((4, 0)))
+        w = fathom.World(WORLD, seed=3)
+        w.run(2.0)
+        for i in range(4):
+            self.assertEqual(obs[i].tobytes(), w.state().tobytes())
+
     def test_cli_exit_code_4(self):
         exe = os.environ.get("FATHOM_EXE", "")
         if not os.path.exists(exe):

@@ -57,6 +57,21 @@ class LoadErrors(unittest.TestCase):
             fathom.World(DEFAULT, overrides={"vehicle[nope].pose.xyz": "0 0 1"})
         self.assertIn("nope", str(cm.exception))
 
+    def test_same_message_as_the_cli(self):
+        import subprocess
+        exe = os.environ.get("FATHOM_EXE", "")
+        if not os.path.exists(exe):
+            self.skipTest("the fathom CLI is not built")
+        p = self.write('<?xml version="1.0"?>\n<world name="w">\n  <physics step="0.001" duration="1"/>\n'
+                       '  <vehicle name="rov" model="nowhere.urdf"/>\n</world>\n')
+        with self.assertRaises(fathom.InputError) as cm:
+            fathom.World(p, overrides={"physics.duration": "2"})
+        r = subprocess.run([exe, "run", p, "--set", "physics.duration=2", "--out", tempfile.mkdtemp() + "/o"],
+                           capture_output=True, text=True)
+        self.assertEqual(r.returncode, 2)
+        self.assertIn(str(cm.exception), r.stderr)
+        self.assertTrue(str(cm.exception).startswith(p + ":4: "), str(cm.exception))
+
     def test_missing_file(self):
         with self.assertRaises(fathom.InputError):
             fathom.World(os.path.join(ROOT, "worlds", "no_such.world"))
@@ -247,6 +262,13 @@ class Logs(unittest.TestCase):
         self.assertEqual(cols["t"][-1], 1.0)
         run = fathom.read_log(d, pandas=False)
         self.assertIn("rov", run)
+        try:
+            import pandas  # noqa: F401
+        except ImportError:
+            return
+        df = fathom.read_log(d, "rov")
+        self.assertEqual(list(df.columns), list(cols))
+        self.assertTrue((df["x"].to_numpy() == cols["x"]).all())
         s = w.summary()
         self.assertEqual(s["physics_steps"], w.step_count)
         self.assertEqual(set(s["vehicles"]["rov"]["final_state"]), set(fathom.STATE_NAMES))
