@@ -15,11 +15,12 @@ import os as _os
 
 from . import _fathom
 from ._fathom import DivergedError, InputError, PluginError, STATE_NAMES, WRENCH_NAMES
+from .controller import Controller
 from .log import read_log, read_summary
 from .vector import VectorEnv, Box
 from . import tasks
 
-__all__ = ["World", "VectorEnv", "Box", "read_log", "read_summary", "InputError", "DivergedError", "PluginError",
+__all__ = ["World", "Controller", "VectorEnv", "Box", "read_log", "read_summary", "InputError", "DivergedError", "PluginError",
            "STATE_NAMES", "WRENCH_NAMES", "tasks", "format_value", "overrides_list"]
 
 

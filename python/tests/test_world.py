@@ -248,6 +248,35 @@ class PythonControllers(unittest.TestCase):
         self.assertLess(w.time, 0.02)
 
 
+class DepthPd(fathom.Controller):
+    dofs = "z"
+    rate = 50.0
+    parameters = {"z_ref": (3.0, "m", "depth set-point"), "kp": (80.0, "N/m", "gain"), "kd": (60.0, "N s/m", "damping"),
+                  "steps": (0, "", "an int"), "on": (True, "", "a bool")}
+
+    def compute(self, state, ref, t, dt):
+        return [0, 0, self.kp * (self.z_ref - state[2]) - self.kd * state[8], 0, 0, 0] if self.on else [0] * 6
+
+
+class DeclaredParameters(unittest.TestCase):
+    def test_defaults_conversion_and_errors(self):
+        c = DepthPd(kp="100", steps="3", on="false")
+        self.assertEqual((c.kp, c.kd, c.steps, c.on), (100.0, 60.0, 3, False))
+        with self.assertRaises(fathom.InputError) as cm:
+            DepthPd(kq=1)
+        self.assertIn("unknown parameter 'kq' (did you mean 'kp'?)", str(cm.exception))
+        with self.assertRaises(fathom.InputError):
+            DepthPd(kp="fast")
+        with self.assertRaises(fathom.InputError):
+            DepthPd(steps=1.5)
+        self.assertIn("z_ref", DepthPd.describe())
+
+    def test_in_the_loop(self):
+        w = fathom.World(DEFAULT, controllers=[DepthPd(z_ref=2.5)], duration=30)
+        w.run(25.0)
+        self.assertAlmostEqual(w.state()[2], 2.5, delta=0.05)
+
+
 class Logs(unittest.TestCase):
     def test_read_log(self):
         d = tempfile.mkdtemp()
