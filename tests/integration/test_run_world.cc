@@ -80,21 +80,26 @@ TEST(RunWorld, ADifferentSeedChangesThePrbs) {
 }
 
 TEST(RunWorld, RigidBodyUnderConstantSurgeForce) {
-  // No hydrodynamics: u(t) = X t / m exactly (semi-implicit Euler is exact for
-  // constant acceleration in velocity), and the heading carries it NED.
-  auto b = BuildWorld(R"(<world name="rb"><physics step="0.001" duration="2"/>
+  // No hydrodynamics: u(t) = X t / m exactly for both integrators, and the
+  // heading carries it NED. Position: RK4 is exact for constant acceleration,
+  // semi-implicit Euler is off by a factor (1 + dt / T).
+  for (const char* integrator : {"rk4", "euler"}) {
+    auto b = BuildWorld(std::string(R"(<world name="rb"><physics step="0.001" duration="2" integrator=")") +
+                        integrator + R"("/>
     <vehicle name="rov" model="@MODELS@/bluerov2_heavy/bluerov2_heavy.urdf">
       <pose xyz="0 0 0" rpy="0 0 1.5707963267948966"/>
       <plugin file="scripted_wrench"><constant wrench="23 0 0 0 0 0"/></plugin>
     </vehicle></world>)");
-  b.sim->Run();
-  const double* s = b.sim->state(0);
-  EXPECT_NEAR(s[FATHOM_U], 23.0 * 2.0 / 11.5, 1e-12);
-  EXPECT_NEAR(s[FATHOM_V], 0.0, 1e-12);
-  EXPECT_NEAR(s[FATHOM_YAW], M_PI / 2, 1e-12);
-  // Facing east: moving east (y), not north.
-  EXPECT_NEAR(s[FATHOM_X], 0.0, 1e-9);
-  EXPECT_NEAR(s[FATHOM_Y], 0.5 * 2.0 * 4.0 * (1 + 0.001 / 2.0), 1e-9);
+    b.sim->Run();
+    const double* s = b.sim->state(0);
+    EXPECT_NEAR(s[FATHOM_U], 23.0 * 2.0 / 11.5, 1e-12) << integrator;
+    EXPECT_NEAR(s[FATHOM_V], 0.0, 1e-12) << integrator;
+    EXPECT_NEAR(s[FATHOM_YAW], M_PI / 2, 1e-12) << integrator;
+    // Facing east: moving east (y), not north.
+    EXPECT_NEAR(s[FATHOM_X], 0.0, 1e-9) << integrator;
+    const double bias = std::string(integrator) == "euler" ? 1 + 0.001 / 2.0 : 1.0;
+    EXPECT_NEAR(s[FATHOM_Y], 0.5 * 2.0 * 4.0 * bias, 1e-9) << integrator;
+  }
 }
 
 TEST(RunWorld, RigidBodyYawMomentFollowsIzz) {

@@ -156,8 +156,9 @@ TEST(DisturbancePlugin, WorldFrameForceOnAYawedVehicleKeepsPointingNorth) {
   EXPECT_NEAR(world.wrench[100][1], -10.0, 1e-13);
   EXPECT_EQ(body.wrench[100][0], 10.0);
   EXPECT_EQ(body.wrench[100][1], 0.0);
-  // x = F T^2 / (2 m) = 1.739 m (semi-implicit Euler: * (1 + 1/N)).
-  const double expected = 10.0 / 11.5 * 4.0 / 2.0 * (1.0 + 1.0 / 2000.0);
+  // x = F T^2 / (2 m) = 1.739 m, exact with RK4 (semi-implicit Euler would
+  // give * (1 + 1/N)).
+  const double expected = 10.0 / 11.5 * 4.0 / 2.0;
   const auto& w = world.state.back();
   const auto& b = body.state.back();
   EXPECT_NEAR(w[FATHOM_X], expected, 1e-9);

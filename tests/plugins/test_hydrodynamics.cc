@@ -308,12 +308,15 @@ TEST(Hydrodynamics, CoupledAddedMassAndDampingMatch) {
 }
 
 // Largest relative drift of T = 1/2 nu' (M_RB + M_A) nu over 60 s with no
-// damping, restoring or forcing, at physics step `step`.
-double EnergyDrift(double step) {
+// damping, restoring or forcing, at physics step `step` with `integrator`.
+double EnergyDrift(double step, const std::string& integrator) {
   const std::string vel = "<velocity uvw=\"0.5 -0.2 0.1\" pqr=\"0.05 -0.1 0.3\"/>\n";
   std::string world = RovWorld("", 60, "scale_damping=\"0\"", "0 0 5", "0 0 0", "", vel);
   const std::string key = "step=\"0.001\"";
-  world.replace(world.find(key), key.size(), "step=\"" + std::to_string(step) + "\"");
+  world.replace(world.find(key), key.size(),
+                "step=\"" + std::to_string(step) + "\" integrator=\"" + integrator + "\"");
+  const std::string physics_end = "\"/>\n<vehicle";
+  world.replace(world.find(physics_end), physics_end.size(), "\"/>\n<log rate=\"10\"/>\n<vehicle");
   const Matrix6d M = BlueRov().M_RB + BlueRov().M_A;
   double e0 = -1, drift = 0;
   auto run = testing::RunWorld(world, 10);
@@ -330,13 +333,20 @@ double EnergyDrift(double step) {
 
 TEST(Hydrodynamics, KineticEnergyWithAddedMassIsConservedWithoutDampingAndForcing) {
   // C_RB and C_A are skew-symmetric, so T is a constant of the motion, Munk
-  // moment included. The first-order step drifts by O(dt): 1.0e-3 over 60 s at
-  // 1 ms, halving with the step. A missing or doubled Coriolis term would drift
-  // by O(1) and not shrink with the step.
-  const double d1 = EnergyDrift(0.001), d2 = EnergyDrift(0.0005);
-  std::printf("[energy] max relative kinetic-energy drift over 60 s: %.2e at 1 ms, %.2e at 0.5 ms\n", d1, d2);
+  // moment included. Euler's first-order step drifts by O(dt): 1.0e-3 over 60 s
+  // at 1 ms, halving with the step; RK4's by O(dt^4), 16 times less per halving.
+  // A missing or doubled Coriolis term would drift by O(1) and not shrink with
+  // the step.
+  const double d1 = EnergyDrift(0.001, "euler"), d2 = EnergyDrift(0.0005, "euler");
+  std::printf("[energy] euler: max relative kinetic-energy drift over 60 s: %.2e at 1 ms, %.2e at 0.5 ms\n", d1, d2);
   EXPECT_LT(d1, 1.5e-3);
   EXPECT_NEAR(d2 / d1, 0.5, 0.05);
+  // (At 5 ms RK4's drift, 4e-12, is near the round-off of 12000 steps: the
+  // order is measured from 20 to 10 ms.)
+  const double r20 = EnergyDrift(0.02, "rk4"), r10 = EnergyDrift(0.01, "rk4");
+  std::printf("[energy] rk4: max relative kinetic-energy drift over 60 s: %.2e at 20 ms, %.2e at 10 ms\n", r20, r10);
+  EXPECT_LT(r10, 1e-6);
+  EXPECT_LT(r10 / r20, 1.0 / 11.3);  // order >= 3.5
 }
 
 TEST(Hydrodynamics, ModelWithoutBlockWarnsAndBadCoefficientIsAnError) {

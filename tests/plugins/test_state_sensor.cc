@@ -236,9 +236,9 @@ TEST(StateSensorModel, DeadReckoningErrorIsARandomWalk) {
 
 // A BlueROV2 Heavy without hydrodynamics (no forces act: it coasts) and a sensor.
 std::string World(const std::string& sensor, const std::string& velocity = "uvw=\"0.3 0.1 -0.05\"",
-                  const std::string& duration = "2", int seed = 11) {
-  return "<world name=\"sensor\" seed=\"" + std::to_string(seed) + "\">\n<physics step=\"0.001\" duration=\"" +
-         duration + "\"/>\n<vehicle name=\"rov\" model=\"@MODELS@/bluerov2_heavy/bluerov2_heavy.urdf\">\n" +
+                  const std::string& duration = "2", int seed = 11, const std::string& integrator = "rk4") {
+  return "<world name=\"sensor\" seed=\"" + std::to_string(seed) + "\">\n<physics step=\"0.001\" integrator=\"" +
+         integrator + "\" duration=\"" + duration + "\"/>\n<vehicle name=\"rov\" model=\"@MODELS@/bluerov2_heavy/bluerov2_heavy.urdf\">\n" +
          "<pose xyz=\"1 -2 3\" rpy=\"0 0 0.7\"/>\n<velocity " + velocity + "/>\n" + sensor + "\n</vehicle>\n</world>\n";
 }
 
@@ -351,18 +351,34 @@ TEST(StateSensorPlugin, DeadReckoningWithoutNoiseFollowsTheStraightLineTo1e9) {
 TEST(StateSensorPlugin, DeadReckoningWithoutNoiseFollowsACurvedAcceleratingPath) {
   // A constant body force and yaw moment: the vehicle speeds up and turns, so
   // NED velocity changes every step. The newest sample over the interval that
-  // ends at it is how the engine integrates too; using the previous sample
-  // instead would be off by dt * (change of velocity), here 1.6 mm.
-  const Trace tr = RunTrace(World("<plugin file=\"state_sensor\" mode=\"dead_reckoning\"/>\n"
-                                  "<plugin file=\"scripted_wrench\"><constant wrench=\"3 1 -0.5 0 0 0.02\"/></plugin>",
-                                  "uvw=\"0.1 0 0\"", "10"));
+  // ends at it is how the Euler engine integrates too, so there it is exact;
+  // using the previous sample instead would be off by dt * (change of
+  // velocity), here 1.6 mm. With RK4 the truth is the exact integral, and the
+  // backward rectangle rule is off by (dt/2) (v_NED(T) - v_NED(0)) + O(dt^2)
+  // (Euler-Maclaurin).
+  const std::string plugins = "<plugin file=\"state_sensor\" mode=\"dead_reckoning\"/>\n"
+                              "<plugin file=\"scripted_wrench\"><constant wrench=\"3 1 -0.5 0 0 0.02\"/></plugin>";
+  const Trace euler = RunTrace(World(plugins, "uvw=\"0.1 0 0\"", "10", 11, "euler"));
   double max_err = 0;
-  for (size_t k = 0; k < tr.state.size(); ++k)
-    for (int i = 0; i < 3; ++i) max_err = std::max(max_err, std::fabs(tr.meas[k][i] - tr.state[k][i]));
+  for (size_t k = 0; k < euler.state.size(); ++k)
+    for (int i = 0; i < 3; ++i) max_err = std::max(max_err, std::fabs(euler.meas[k][i] - euler.state[k][i]));
   EXPECT_LT(max_err, 1e-9);
-  const auto& s = tr.state.back();
+  const auto& s = euler.state.back();
   EXPECT_GT(std::hypot(s[FATHOM_U], s[FATHOM_V]), 1.0);  // accelerated (from 0.1 m/s)
   EXPECT_GT(std::fabs(s[FATHOM_R]), 0.5);                // and turning
+
+  const Trace rk4 = RunTrace(World(plugins, "uvw=\"0.1 0 0\"", "10", 11, "rk4"));
+  const auto v_ned = [](const std::array<double, 12>& x) {
+    return (fathom::math::Rzyx(x[FATHOM_ROLL], x[FATHOM_PITCH], x[FATHOM_YAW]) *
+            Eigen::Vector3d(x[FATHOM_U], x[FATHOM_V], x[FATHOM_W]))
+        .eval();
+  };
+  // The first sample is at t = dt (after the first step); the estimate starts at the true position then.
+  const Eigen::Vector3d predicted = 0.5 * 0.001 * (v_ned(rk4.state.back()) - v_ned(rk4.state.front()));
+  Eigen::Vector3d err;
+  for (int i = 0; i < 3; ++i) err[i] = rk4.meas.back()[i] - rk4.state.back()[i];
+  EXPECT_GT(predicted.norm(), 5e-4);
+  EXPECT_LT((err - predicted).norm(), 0.02 * predicted.norm()) << err.transpose() << " vs " << predicted.transpose();
 }
 
 TEST(StateSensorPlugin, DeadReckoningBiasDriftIsExactAtTheSensorRate) {

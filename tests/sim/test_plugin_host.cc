@@ -31,7 +31,7 @@ TEST(PluginLoader, LoadsBuiltInPluginWithDescriptor) {
   EXPECT_STREQ(lib->desc->name, "scripted_wrench");
   EXPECT_EQ(lib->desc->kind, FATHOM_KIND_CONTROLLER);
   EXPECT_EQ(lib->desc->abi_version, FATHOM_ABI_VERSION);
-  EXPECT_EQ(FATHOM_ABI_VERSION, 2u);
+  EXPECT_EQ(FATHOM_ABI_VERSION, 3u);
   EXPECT_GT(lib->desc->num_params, 10);
   // Every version-2 entry point is there.
   EXPECT_TRUE(lib->desc->reset && lib->desc->state_size && lib->desc->save_state && lib->desc->load_state);
