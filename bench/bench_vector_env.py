@@ -20,8 +20,11 @@ import time
 import numpy as np
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), ".."))
-sys.path.insert(0, os.path.join(ROOT, "build", "python"))
-import fathom  # noqa: E402
+try:
+    import fathom
+except ImportError:  # not installed and no PYTHONPATH: the default build tree
+    sys.path.insert(0, os.path.join(ROOT, "build", "python"))
+    import fathom
 
 WORLD = os.path.join(ROOT, "worlds", "python", "rov_thrusters.world")
 URDF = os.path.join(ROOT, "models", "bluerov2_heavy", "bluerov2_heavy.urdf")

@@ -13,8 +13,11 @@ import sys
 import numpy as np
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
-sys.path.insert(0, os.path.join(ROOT, "build", "python"))
-import fathom  # noqa: E402
+try:
+    import fathom
+except ImportError:  # not installed and no PYTHONPATH: the default build tree
+    sys.path.insert(0, os.path.join(ROOT, "build", "python"))
+    import fathom
 
 
 def evaluate(env, params, episode_steps, seed, cmds):
