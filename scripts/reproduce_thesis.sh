@@ -39,8 +39,9 @@ if [ -z "${FATHOM:-}" ] || [ ! -x "$FATHOM" ]; then
 fi
 export FATHOM RUNS
 
-# 3. every world, in parallel
-mkdir -p "$RUNS" "$RESULTS"
+# 3. every world, in parallel; again with integrator="euler" (fathom's
+#    integrator before RK4), so the table says what the integrator changed
+mkdir -p "$RUNS" "$RUNS/euler" "$RESULTS"
 start=$(date +%s.%N)
 status=0
 ls "$ROOT"/worlds/thesis/*.world | xargs -P "$JOBS" -I{} sh -c '
@@ -49,11 +50,17 @@ ls "$ROOT"/worlds/thesis/*.world | xargs -P "$JOBS" -I{} sh -c '
     echo "ok      $n"
   else
     echo "FAILED  $n (exit $?, see $RUNS/$n.log)"; exit 1
+  fi
+  if "$FATHOM" run "$1" --out "$RUNS/euler/$n" --force --quiet --set physics.integrator=euler \
+       > "$RUNS/euler/$n.log" 2>&1; then
+    echo "ok      $n (euler)"
+  else
+    echo "FAILED  $n (euler; exit $?, see $RUNS/euler/$n.log)"; exit 1
   fi' _ {} || status=1
 end=$(date +%s.%N)
 echo "reproduce_thesis: simulations took $(awk "BEGIN{printf \"%.1f\", $end - $start}") s wall with $JOBS jobs"
 
 # 4. table and figures
-"$PY" "$ROOT/scripts/thesis_report.py" "$RUNS" "$RESULTS"
+"$PY" "$ROOT/scripts/thesis_report.py" "$RUNS" "$RESULTS" "$RUNS/euler"
 echo "reproduce_thesis: $RESULTS/table.md"
 exit $status
