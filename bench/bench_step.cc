@@ -69,11 +69,13 @@ std::string ReadWorld(const std::string& rel) {
 }
 
 // Steps a world (duration set very long so it never ends inside the timing loop).
-void StepWorld(benchmark::State& state, const std::string& world_file, const std::string& xml_override = "") {
+void StepWorld(benchmark::State& state, const std::string& world_file, const std::string& xml_override = "",
+               const std::string& integrator = "rk4") {
   fathom::PluginLoader loader({FATHOM_PLUGIN_DIR});
   const std::string path = std::string(FATHOM_SOURCE_DIR) + "/" + world_file;
-  fathom::WorldSpec spec = xml_override.empty() ? fathom::LoadWorldFile(path, {{"physics.duration", "1e6"}})
-                                                : fathom::LoadWorldString(xml_override, path, {});
+  const std::vector<fathom::SetOverride> sets = {{"physics.duration", "1e6"}, {"physics.integrator", integrator}};
+  fathom::WorldSpec spec = xml_override.empty() ? fathom::LoadWorldFile(path, sets)
+                                                : fathom::LoadWorldString(xml_override, path, {{"physics.integrator", integrator}});
   fathom::Simulation sim(spec, &loader);
   for (int i = 0; i < 2000; ++i) sim.Step();
   const auto t0 = std::chrono::steady_clock::now();
@@ -87,6 +89,17 @@ void StepWorld(benchmark::State& state, const std::string& world_file, const std
 // The default world: BlueROV2 Heavy, scripted wrench, hydrodynamics, restoring.
 void BM_DefaultWorldStep(benchmark::State& state) { StepWorld(state, "worlds/default.world"); }
 BENCHMARK(BM_DefaultWorldStep);
+// The same with integrator="euler" (Bullet's step): RK4's cost is the ratio of the two.
+void BM_DefaultWorldStepEuler(benchmark::State& state) { StepWorld(state, "worlds/default.world", "", "euler"); }
+BENCHMARK(BM_DefaultWorldStepEuler);
+// The thesis lawnmower mission (guidance, improved SMC, QP allocation, eight
+// thrusters, sensor noise, metrics), both integrators.
+void BM_LawnmowerStep(benchmark::State& state) { StepWorld(state, "worlds/thesis/e6_lawnmower_u0p3_smc.world"); }
+BENCHMARK(BM_LawnmowerStep);
+void BM_LawnmowerStepEuler(benchmark::State& state) {
+  StepWorld(state, "worlds/thesis/e6_lawnmower_u0p3_smc.world", "", "euler");
+}
+BENCHMARK(BM_LawnmowerStepEuler);
 
 // The same vehicle with no environment plugins: the host's own cost (state
 // conversion, 6x6 solve, phases, bus).

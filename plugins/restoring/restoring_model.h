@@ -175,9 +175,16 @@ struct RestoringModel {
   std::vector<VolumeCentroid> full;                 // each shape whole, body FRD
   double geo_volume = 0.0;                          // all shapes, m^3
   Eigen::Vector3d geo_centroid = Eigen::Vector3d::Zero();  // body FRD
+  double reach = 0.0;  // m: every point of every shape is within this distance of the origin
 
   void AddShape(BodyShape s) {
     full.push_back(FullShapeVolume(s));
+    if (s.type == BodyShape::Type::kPolyhedron)
+      for (const Eigen::Vector3d& v : s.poly.vertices) reach = std::max(reach, v.norm());
+    else if (s.type == BodyShape::Type::kSphere)
+      reach = std::max(reach, s.center.norm() + s.radius);
+    else
+      reach = std::max(reach, s.center.norm() + std::hypot(s.radius, 0.5 * s.length));
     shapes.push_back(std::move(s));
     // Summed as Submersion sums them: wholly submerged, v == geo_volume exactly.
     double v = 0.0;
@@ -202,6 +209,9 @@ inline SubmergedState Submersion(const RestoringModel& m, const Eigen::Vector3d&
   s.center_of_buoyancy = m.r_b;
   if (!m.partial || m.shapes.empty() || m.geo_volume <= 0.0) return s;
   const double zeta = m.surface - p.z();
+  // Deeper than its reach: wholly submerged at any attitude, exactly (1, r_b),
+  // as the shape-by-shape sum below would find.
+  if (zeta < -m.reach * (1 + 1e-12)) return s;
   double v = 0.0;
   Eigen::Vector3d moment = Eigen::Vector3d::Zero();
   for (size_t i = 0; i < m.shapes.size(); ++i) {
