@@ -29,6 +29,7 @@ set_target_properties(test_no_entry PROPERTIES PREFIX "" OUTPUT_NAME "fathom_tes
   LIBRARY_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/test_plugins")
 fathom_test_plugin(test_probe sim/plugins/probe.cc)
 fathom_test_plugin(test_constant_ctrl sim/plugins/constant_ctrl.cc)
+fathom_test_plugin(test_wrong_potential sim/plugins/wrong_potential.cc)
 
 fathom_test(test_fossen_math math/test_fossen_math.cc)
 fathom_test(test_frames sim/test_frames.cc)
@@ -37,6 +38,11 @@ fathom_test(test_vehicle_model sim/test_vehicle_model.cc)
 fathom_test(test_plugin_host sim/test_plugin_host.cc)
 fathom_test(test_model_state sim/test_model_state.cc)
 fathom_test(test_csv_log sim/test_csv_log.cc)
+# The energy ledger (issue 12 part 3): hand calculations, a too-large step, a broken plugin, determinism, summary.json.
+fathom_test(test_energy_ledger sim/test_energy_ledger.cc)
+add_dependencies(test_energy_ledger test_wrong_potential fathom)
+target_compile_definitions(test_energy_ledger PRIVATE FATHOM_EXE="$<TARGET_FILE:fathom>")
+target_link_libraries(test_energy_ledger PRIVATE nlohmann_json::nlohmann_json)
 # The integrators against an independent reference (GSL rk8pd; tests/support/reference_6dof.h), issue 12.
 find_package(GSL REQUIRED)
 fathom_test(test_integrator sim/test_integrator.cc)
