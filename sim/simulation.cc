@@ -86,7 +86,7 @@ struct Simulation::VehicleRun {
   double* added_mass = nullptr;
   double* accel = nullptr;
   double* current = nullptr;
-  const double* potential = nullptr;  // "potential_energy" when a plugin publishes it
+  double* potential = nullptr;  // "potential_energy" when a plugin publishes it
   std::vector<std::unique_ptr<PluginInstance>> plugins;
   // The contributors to "wrench", in the order they add to it: [0] the held
   // actuator (or tau) wrench, then the world's environment plugins, then this
@@ -339,6 +339,7 @@ void Simulation::ResetTo(uint64_t seed) {
     ok = ok && v->bus.Load(in);
     v->M_factored.setConstant(std::nan(""));
     v->ledger = EnergyLedger(v->ledger.sources());
+    for (auto& src : v->sources) std::fill(std::begin(src.c), std::end(src.c), 0.0);
   }
   if (!ok) throw std::logic_error("Simulation::Reset: the configured buses did not read back");
   for (auto& p : world_plugins_) p->Reset(seed);
@@ -404,6 +405,7 @@ std::vector<unsigned char> Simulation::SaveState() const {
     v->bus.Save(out);
     for (const auto& p : v->plugins) p->SaveState(out);
     const_cast<EnergyLedger&>(v->ledger).State(out);
+    for (const auto& src : v->sources) out(src.c);  // held contributions of rated plugins
   }
   return bytes;
 }
@@ -451,6 +453,7 @@ void Simulation::Load(const std::vector<unsigned char>& bytes) {
     if (!ok) break;
     for (auto& p : v->plugins) p->LoadState(in);
     v->ledger.State(in);
+    for (auto& src : v->sources) in(src.c);
     ok = in.ok();
     v->M_factored.setConstant(std::nan(""));
   }
@@ -606,24 +609,39 @@ math::Vector6d Simulation::Acceleration(const VehicleRun& v, const math::Vector6
 void Simulation::RunEnvironment() {
   // Phase 7, recording what each source adds to each vehicle's wrench.
   const double t = time();
-  for (auto& v : vehicles_) std::memcpy(v->sources[0].c, v->wrench, sizeof v->sources[0].c);
+  // A plugin with a rate that is not due this step holds its last
+  // contribution (its c, part of the running state).
+  for (auto& v : vehicles_) {
+    std::memcpy(v->sources[0].c, v->wrench, sizeof v->sources[0].c);
+    if (v->potential) *v->potential = 0.0;  // publishers add theirs
+  }
   size_t j = 1;  // the first world plugin's source
   double before[6];
   for (auto& p : world_plugins_) {
     if (p->kind() != FATHOM_KIND_ENVIRONMENT) continue;
-    for (auto& v : vehicles_) std::memcpy(v->sources[j].c, v->wrench, sizeof before);
-    if (p->Due(step_)) p->Step(t, step_);
-    for (auto& v : vehicles_)
-      for (int k = 0; k < 6; ++k) v->sources[j].c[k] = v->wrench[k] - v->sources[j].c[k];
+    if (p->Due(step_)) {
+      for (auto& v : vehicles_) std::memcpy(v->sources[j].c, v->wrench, sizeof before);
+      p->Step(t, step_);
+      for (auto& v : vehicles_)
+        for (int k = 0; k < 6; ++k) v->sources[j].c[k] = v->wrench[k] - v->sources[j].c[k];
+    } else {
+      for (auto& v : vehicles_)
+        for (int k = 0; k < 6; ++k) v->wrench[k] += v->sources[j].c[k];
+    }
     ++j;
   }
   for (auto& v : vehicles_) {
     size_t i = j;
     for (auto& p : v->plugins) {
       if (p->kind() != FATHOM_KIND_ENVIRONMENT) continue;
-      std::memcpy(before, v->wrench, sizeof before);
-      if (p->Due(step_)) p->Step(t, step_);
-      for (int k = 0; k < 6; ++k) v->sources[i].c[k] = v->wrench[k] - before[k];
+      double* c = v->sources[i].c;
+      if (p->Due(step_)) {
+        std::memcpy(before, v->wrench, sizeof before);
+        p->Step(t, step_);
+        for (int k = 0; k < 6; ++k) c[k] = v->wrench[k] - before[k];
+      } else {
+        for (int k = 0; k < 6; ++k) v->wrench[k] += c[k];
+      }
       ++i;
     }
   }

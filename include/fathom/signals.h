@@ -18,10 +18,11 @@
  *  "current"       6   environment                fluid velocity at the vehicle, body FRD
  *                                                 (u v w p q r); nu_r = nu - current
  *  "accel"         6   host, after the solve      nu_dot of the last step (body FRD)
- *  "potential_energy" 1 environment (optional)    J: the potential its force derives from
- *                                                 (restoring: weight and buoyancy). The host's
- *                                                 energy ledger counts this potential's change
- *                                                 instead of the publishing plugin's work.
+ *  "potential_energy" 1 environment (optional)    J: the potential the publishers' forces derive
+ *                                                 from (restoring: weight and buoyancy); the host
+ *                                                 zeroes it before phase 6 and each publisher ADDS
+ *                                                 its own. The energy ledger counts its change
+ *                                                 instead of the publishers' work.
  */
 #ifndef FATHOM_SIGNALS_H_
 #define FATHOM_SIGNALS_H_

@@ -116,7 +116,7 @@ class Restoring {
     const fathom::restoring::SubmergedState sub = AddForce();
     fraction_ = sub.fraction;
     const Eigen::Vector3d p(state_[FATHOM_X], state_[FATHOM_Y], state_[FATHOM_Z]);
-    *potential_ = fathom::restoring::Potential(model_, sub, p, Attitude());
+    *potential_ += fathom::restoring::Potential(model_, sub, p, Attitude());  // the host zeroes it each step
   }
   // The same wrench at an RK4 stage's state.
   void Evaluate(const fathom::StageInfo&) const { AddForce(); }

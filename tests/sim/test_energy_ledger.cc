@@ -417,9 +417,8 @@ TEST(EnergyLedger, SummaryJsonHasTheLedger) {
   fs::remove_all(dir);
 }
 
-// Known host limits the ledger exposes (reported with issue 12 part 3; both
-// are in sim/simulation.cc). Disabled until fixed; run them with
-// --gtest_also_run_disabled_tests.
+// Two host bugs the ledger exposed (issue 12 part 3), fixed in
+// sim/simulation.cc: the comments say what was wrong before.
 //
 // 1. An environment plugin with a rate= adds its force only at its own steps:
 //    RunEnvironment records a contribution of 0 on the steps in between (the
@@ -427,9 +426,9 @@ TEST(EnergyLedger, SummaryJsonHasTheLedger) {
 //    restoring at 10 Hz on a 1 kHz step acts with 1/100 of its force, while the
 //    docs say its output holds between updates. Fully submerged and level, the
 //    restoring force is constant, so held over 100 ms it is exact: the ascent
-//    must be the one without a rate, and the ledger balanced (it is off by a
-//    factor of ~80 today: restoring's work 4.4e-4 J against -dU 0.044 J).
-TEST(EnergyLedger, DISABLED_RatedEnvironmentPluginHoldsItsForce) {
+//    must be the one without a rate, and the ledger balanced (it was off by a
+//    factor of ~80 before: restoring's work 4.4e-4 J against -dU 0.044 J).
+TEST(EnergyLedger, RatedEnvironmentPluginHoldsItsForce) {
   const double W = kMass * kG, volume = (W + 2.0) / (kRho * kG);
   const auto run = [&](const std::string& rate) {
     auto b = BuildWorld(RovWorld("step=\"0.001\" duration=\"10\"",
@@ -447,8 +446,8 @@ TEST(EnergyLedger, DISABLED_RatedEnvironmentPluginHoldsItsForce) {
 //    double: the later one's value replaces the earlier one's (restoring
 //    assigns it), and both count as conservative, so the earlier one's work
 //    drops out of the books. restoring (2 N buoyant) with a consistent spring
-//    warns today (relative mismatch 7e-3 or 7e-2, by plugin order).
-TEST(EnergyLedger, DISABLED_TwoPotentialPublishersBalance) {
+//    warned before the fix (relative mismatch 7e-3 or 7e-2, by plugin order).
+TEST(EnergyLedger, TwoPotentialPublishersBalance) {
   const double W = kMass * kG, volume = (W + 2.0) / (kRho * kG);
   const std::string restoring = "<plugin file=\"restoring\" volume=\"" + Num(volume) + "\"/>";
   const std::string spring = "<plugin file=\"test_wrong_potential\" k=\"23\" center=\"5\" factor=\"1\"/>";

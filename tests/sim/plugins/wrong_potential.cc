@@ -32,7 +32,7 @@ class WrongPotential {
   void Step(const fathom::StepInfo&) {
     AddForce();
     const double dz = state_[FATHOM_Z] - center_;
-    *potential_ = 0.5 * k_ * dz * dz;
+    *potential_ += 0.5 * k_ * dz * dz;  // the host zeroes it each step; publishers add
   }
   void Evaluate(const fathom::StageInfo&) const { AddForce(); }
 
