@@ -28,15 +28,6 @@ uint64_t SplitMix64(uint64_t x) {
   return x ^ (x >> 31);
 }
 
-// DOF names a world file may use in dofs="...", mapped to wrench components.
-int DofIndex(const std::string& d) {
-  static const std::map<std::string, int> kMap = {
-      {"x", 0}, {"u", 0}, {"surge", 0}, {"X", 0},   {"y", 1},    {"v", 1},       {"sway", 1},  {"Y", 1},
-      {"z", 2}, {"w", 2}, {"heave", 2}, {"depth", 2}, {"Z", 2},  {"roll", 3},    {"p", 3},     {"K", 3},
-      {"pitch", 4}, {"q", 4}, {"M", 4}, {"yaw", 5}, {"r", 5},    {"heading", 5}, {"N", 5}};
-  auto it = kMap.find(d);
-  return it == kMap.end() ? -1 : it->second;
-}
 const std::vector<std::string> kDofWords = {"u", "v", "w", "x", "y", "z", "roll", "pitch", "yaw", "p", "q", "r",
                                             "surge", "sway", "heave", "depth", "heading", "all"};
 
@@ -47,6 +38,15 @@ uint64_t PeriodOf(const PluginSpec& ps, double step) {
 }
 
 }  // namespace
+
+int DofIndex(const std::string& d) {
+  static const std::map<std::string, int> kMap = {
+      {"x", 0}, {"u", 0}, {"surge", 0}, {"X", 0},   {"y", 1},    {"v", 1},       {"sway", 1},  {"Y", 1},
+      {"z", 2}, {"w", 2}, {"heave", 2}, {"depth", 2}, {"Z", 2},  {"roll", 3},    {"p", 3},     {"K", 3},
+      {"pitch", 4}, {"q", 4}, {"M", 4}, {"yaw", 5}, {"r", 5},    {"heading", 5}, {"N", 5}};
+  auto it = kMap.find(d);
+  return it == kMap.end() ? -1 : it->second;
+}
 
 std::string PluginModel::Label(const std::string& vehicle_name) const {
   std::string s = "plugin '" + spec.name + "'";

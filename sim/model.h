@@ -79,6 +79,10 @@ class Model {
   uint64_t fingerprint_ = 0;
 };
 
+// The wrench component (0..5: X Y Z K M N) a DOF word of dofs="..." names
+// ("u", "surge", "x", "X", "yaw", "heading", "N", ...), or -1.
+int DofIndex(const std::string& dof);
+
 }  // namespace fathom
 
 #endif  // FATHOM_SIM_MODEL_H_

@@ -55,15 +55,6 @@ WorldSpec LoadSpec(const std::string& path, const Overrides& overrides, const py
   return spec;
 }
 
-// DOF words of dofs="..." (sim/model.cc's table), to wrench indices X Y Z K M N.
-int DofIndex(const std::string& d) {
-  static const std::map<std::string, int> kMap = {
-      {"x", 0},     {"u", 0}, {"surge", 0}, {"X", 0}, {"y", 1},   {"v", 1}, {"sway", 1},    {"Y", 1},
-      {"z", 2},     {"w", 2}, {"heave", 2}, {"depth", 2}, {"Z", 2}, {"roll", 3}, {"p", 3},  {"K", 3},
-      {"pitch", 4}, {"q", 4}, {"M", 4},     {"yaw", 5}, {"r", 5}, {"heading", 5}, {"N", 5}};
-  auto it = kMap.find(d);
-  return it == kMap.end() ? -1 : it->second;
-}
 
 // None = all six; a string "u v yaw"; or a sequence of words or indices.
 std::array<bool, 6> ParseDofs(const py::object& dofs) {
