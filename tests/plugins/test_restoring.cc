@@ -981,6 +981,7 @@ TEST(Restoring, MedusaRollAndPitchPeriodsMatchTheLinearHydrostatics) {
   const double P_roll = MedusaByHand::Period(h.C44, h.I44, h.d44), P_pitch = MedusaByHand::Period(h.C55, h.I55, h.d55);
   EXPECT_GE(n_roll, 8);   // four periods and more
   EXPECT_GE(n_pitch, 10);
+  std::printf("[medusa] roll period %.4f s (predicted %.4f s), pitch %.4f s (predicted %.4f s)\n", T_roll, P_roll, T_pitch, P_pitch);
   EXPECT_NEAR(T_roll / P_roll, 1.0, 0.02) << "roll: simulated " << T_roll << " s, predicted " << P_roll << " s";
   EXPECT_NEAR(T_pitch / P_pitch, 1.0, 0.02) << "pitch: simulated " << T_pitch << " s, predicted " << P_pitch << " s";
   // The hand calculation's inputs, as the issue quotes them.
