@@ -87,6 +87,9 @@ RigidBody::RigidBody(const VehicleModel& model, btDiscreteDynamicsWorld* world, 
   T_w_base.translation() = frames::NedToEnu(p_ned);
   const Eigen::Isometry3d T_w_com = T_w_base * T_base_com;
   body_->setWorldTransform(Bt(T_w_com));
+  // Bullet sweeps a body's bounding box from its interpolation transform
+  // (continuous collision): start it here, not at the origin.
+  body_->setInterpolationWorldTransform(Bt(T_w_com));
 
   // Velocities: body FRD at the origin -> world ENU at the CoM.
   const Eigen::Matrix3d R_ned_frd = frames::NedFrdFromEnuFlu(R_enu_flu);

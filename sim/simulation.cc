@@ -574,9 +574,16 @@ bool Simulation::Step() {
     v->body->ApplyAcceleration(nu_dot, nu);
   }
   if (any_rk4) IntegrateRk4(h);
-  physics_->world()->stepSimulation(h, 0);
+  // Bullet steps when some vehicle takes the Euler step (its integrator, or a
+  // contact). When every vehicle is free-floating and integrated by RK4, a
+  // Bullet step would only move them without forces before they are
+  // overwritten, so it is skipped: collision detection for the next step is
+  // MarkContacts' broad phase at the new poses.
+  bool any_euler = false;
+  for (const auto& v : vehicles_) any_euler = any_euler || !v->rk4;
+  if (any_euler) physics_->world()->stepSimulation(h, 0);
   for (auto& v : vehicles_) {
-    // RK4 vehicles: Bullet moved them without forces; their state is fathom's.
+    // RK4 vehicles: their state is fathom's (Bullet, if it stepped, moved them without forces).
     if (v->rk4) v->body->WritePose(v->p, frames::RotationFromQuaternion(v->q), v->nu);
     if (v->entry->spec.planar) v->body->ProjectPlanar();
   }
@@ -788,9 +795,14 @@ void Simulation::MarkContacts() {
   if (vehicles_.size() < 2 || spec().integrator != WorldSpec::Integrator::kRk4) return;
   const btBroadphasePairArray& pairs = physics_->OverlappingPairs();
   for (int i = 0; i < pairs.size(); ++i) {
-    const auto* a = static_cast<const btCollisionObject*>(pairs[i].m_pProxy0->m_clientObject);
-    const auto* b = static_cast<const btCollisionObject*>(pairs[i].m_pProxy1->m_clientObject);
+    const btBroadphaseProxy* pa = pairs[i].m_pProxy0;
+    const btBroadphaseProxy* pb = pairs[i].m_pProxy1;
+    const auto* a = static_cast<const btCollisionObject*>(pa->m_clientObject);
+    const auto* b = static_cast<const btCollisionObject*>(pb->m_clientObject);
     if (a->hasContactResponse() == false || b->hasContactResponse() == false) continue;
+    // The broad phase's tree keeps fattened boxes and removes stale pairs
+    // lazily: the boxes themselves must overlap now.
+    if (!TestAabbAgainstAabb2(pa->m_aabbMin, pa->m_aabbMax, pb->m_aabbMin, pb->m_aabbMax)) continue;
     for (auto& v : vehicles_)
       if (v->body->body() == a || v->body->body() == b) v->in_contact = true;
   }

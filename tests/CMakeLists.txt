@@ -38,6 +38,7 @@ fathom_test(test_vehicle_model sim/test_vehicle_model.cc)
 fathom_test(test_plugin_host sim/test_plugin_host.cc)
 fathom_test(test_model_state sim/test_model_state.cc)
 fathom_test(test_csv_log sim/test_csv_log.cc)
+fathom_test(test_contact sim/test_contact.cc)
 # The energy ledger (issue 12 part 3): hand calculations, a too-large step, a broken plugin, determinism, summary.json.
 fathom_test(test_energy_ledger sim/test_energy_ledger.cc)
 add_dependencies(test_energy_ledger test_wrong_potential fathom)
