@@ -593,7 +593,7 @@ bool Simulation::Step() {
 
 math::Vector6d Simulation::Acceleration(const VehicleRun& v, const math::Vector6d& nu, const double* wrench) const {
   const Matrix6d& M_RB = v.entry->M_RB;
-  const math::Vector6d rhs = Eigen::Map<const math::Vector6d>(wrench) - math::CoriolisFromMass(M_RB, nu) * nu;
+  const math::Vector6d rhs = Eigen::Map<const math::Vector6d>(wrench) - math::CoriolisForce(M_RB, nu);
   math::Vector6d nu_dot = v.lu.solve(rhs);
   if (v.entry->spec.planar) {
     // Thesis eq. 3.16: the planar restriction drops heave, roll and pitch. With

@@ -38,17 +38,11 @@ Vec6<T> AddedMass(const T* theta) {
   return ma;
 }
 
-// C(M, nu) nu for M = [M11 M12; M21 M22] (Fossen 2011 eq. 3.46 / 6.43, the
-// symmetric part of M): a1 = M11 nu1 + M12 nu2, a2 = M21 nu1 + M22 nu2,
-// C nu = [-a1 x nu2; -a1 x nu1 - a2 x nu2]. Same as math::CoriolisFromMass(M, nu) * nu
-// without forming the matrix (this runs inside the autodiff of every sample).
+// C(M, nu) nu for M = [M11 M12; M21 M22] from its momenta a1, a2, without
+// forming the matrix (this runs inside the autodiff of every sample).
 template <typename T>
 Vec6<T> CoriolisTimesNu(const Eigen::Matrix<T, 3, 1>& a1, const Eigen::Matrix<T, 3, 1>& a2, const Vec6<T>& nu) {
-  const Eigen::Matrix<T, 3, 1> nu1 = nu.template head<3>(), nu2 = nu.template tail<3>();
-  Vec6<T> c;
-  c.template head<3>() = -a1.cross(nu2);
-  c.template tail<3>() = -a1.cross(nu1) - a2.cross(nu2);
-  return c;
+  return math::CoriolisTimesNuT<T>(a1, a2, nu);
 }
 
 // rhs of M(theta) nu_dot = rhs for the structure at (nu, roll, pitch), wrench tau.

@@ -41,6 +41,7 @@
 
 #include <map>
 #include <string>
+#include <cmath>
 #include <vector>
 
 namespace fathom::hydro {
@@ -73,11 +74,28 @@ inline std::vector<std::string> AllCoefficientNames() {
   return out;
 }
 
+// One nonzero quadratic coefficient: force i gets c nu_r(j) |nu_r(k)|.
+struct QuadraticTerm {
+  int i, j, k;
+  double c;
+};
+
 struct Coefficients {
   Matrix6d M_A = Matrix6d::Zero();      // positive-definite added mass, FRD
   Matrix6d D_lin = Matrix6d::Zero();    // Fossen-negative, FRD
   Matrix6x36d D_quad = Matrix6x36d::Zero();
+  // D_quad's nonzeros (models give a handful of the 216): what the force sums.
+  std::vector<QuadraticTerm> quad;
 };
+
+inline std::vector<QuadraticTerm> NonzeroQuadratic(const Matrix6x36d& D) {
+  std::vector<QuadraticTerm> t;
+  for (int i = 0; i < 6; ++i)
+    for (int j = 0; j < 6; ++j)
+      for (int k = 0; k < 6; ++k)
+        if (D(i, math::QuadraticIndex(j, k)) != 0.0) t.push_back({i, j, k, D(i, math::QuadraticIndex(j, k))});
+  return t;
+}
 
 // From gz-sim named coefficients (FLU link frame) to FRD matrices. Names not in
 // the map are zero.
@@ -95,13 +113,16 @@ inline Coefficients FromNamed(const std::map<std::string, double>& named, double
       for (int k = 0; k < 6; ++k)
         c.D_quad(i, math::QuadraticIndex(j, k)) = damping_scale * get(QuadraticName(i, j, k)) * s[i] * s[j];
     }
+  c.quad = NonzeroQuadratic(c.D_quad);
   return c;
 }
 
 // The hydrodynamic force on the body (everything but M_A nu_dot), body FRD.
+// c.quad must hold NonzeroQuadratic(c.D_quad) (FromNamed fills it).
 inline Vector6d HydrodynamicForce(const Coefficients& c, const Vector6d& nu_r, bool coriolis) {
-  Vector6d f = math::LinearDamping(c.D_lin, nu_r) + math::QuadraticDamping(c.D_quad, nu_r);
-  if (coriolis) f -= math::CoriolisFromMass(c.M_A, nu_r) * nu_r;
+  Vector6d f = math::LinearDamping(c.D_lin, nu_r);
+  for (const QuadraticTerm& q : c.quad) f(q.i) += q.c * nu_r(q.j) * std::abs(nu_r(q.k));
+  if (coriolis) f -= math::CoriolisForce(c.M_A, nu_r);
   return f;
 }
 

@@ -768,5 +768,18 @@ TEST(Reference, RejectsBadArguments) {
 }
 
 }  // namespace
+TEST(FossenMath, CoriolisForceIsTheMatrixTimesNu) {
+  // CoriolisForce forms no matrix; it must equal CoriolisFromMass(M, nu) * nu,
+  // for a full, non-symmetric M too (both use its symmetric part).
+  Matrix6d M;
+  for (int i = 0; i < 6; ++i)
+    for (int j = 0; j < 6; ++j) M(i, j) = std::sin(1.0 + 7 * i + 3 * j) + (i == j ? 5.0 : 0.0);
+  Vector6d nu;
+  nu << 0.4, -0.3, 0.2, 0.15, -0.25, 0.35;
+  const Vector6d a = CoriolisForce(M, nu), b = CoriolisFromMass(M, nu) * nu;
+  for (int i = 0; i < 6; ++i) EXPECT_NEAR(a(i), b(i), 1e-14 * (1 + std::fabs(b(i)))) << i;
+  EXPECT_NEAR(nu.dot(a), 0.0, 1e-14);  // no work
+}
+
 }  // namespace math
 }  // namespace fathom

@@ -148,6 +148,25 @@ inline Matrix6d CoriolisFromMass(const Matrix6d& M, const Vector6d& nu) {
   return CoriolisFromMassT<double>(M, nu);
 }
 
+// C(M, nu) nu without forming the matrix, for a1 = M11 nu1 + M12 nu2 and
+// a2 = M21 nu1 + M22 nu2 of the symmetric part of M:
+//   C nu = [-a1 x nu2; -a1 x nu1 - a2 x nu2]   (= CoriolisFromMass(M, nu) * nu).
+template <typename Scalar>
+Eigen::Matrix<Scalar, 6, 1> CoriolisTimesNuT(const Eigen::Matrix<Scalar, 3, 1>& a1,
+                                             const Eigen::Matrix<Scalar, 3, 1>& a2,
+                                             const Eigen::Matrix<Scalar, 6, 1>& nu) {
+  const Eigen::Matrix<Scalar, 3, 1> nu1 = nu.template head<3>(), nu2 = nu.template tail<3>();
+  Eigen::Matrix<Scalar, 6, 1> c;
+  c.template head<3>() = -a1.cross(nu2);
+  c.template tail<3>() = -a1.cross(nu1) - a2.cross(nu2);
+  return c;
+}
+inline Vector6d CoriolisForce(const Matrix6d& M, const Vector6d& nu) {
+  const Matrix6d ms = 0.5 * (M + M.transpose());
+  const Vector6d a = ms * nu;
+  return CoriolisTimesNuT<double>(a.head<3>(), a.tail<3>(), nu);
+}
+
 // Linear hydrodynamic damping force, tau_lin = D_lin nu_r [N, N m], where D_lin holds
 // the SNAME linear derivatives with Fossen signs: D_lin(i, j) = d(force_i)/d(nu_j), e.g.
 // D_lin(0,0) = Xu, D_lin(1,5) = Yr (gz-sim names xU, yR). Negative diagonal => the
