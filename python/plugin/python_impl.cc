@@ -128,6 +128,11 @@ __attribute__((visibility("default"))) void* fathom_py_create(const char* module
   args = PyTuple_New(0);
   obj = PyObject_Call(klass, args, kwargs);
   if (!obj) goto fail;
+  goto done;
+fail:
+  SetError(err, errlen, TakeError());
+  obj = nullptr;
+done:
   Py_XDECREF(args);
   Py_XDECREF(kwargs);
   Py_XDECREF(globals);
@@ -136,16 +141,6 @@ __attribute__((visibility("default"))) void* fathom_py_create(const char* module
   Py_XDECREF(spec);
   Py_XDECREF(util);
   return obj;
-fail:
-  SetError(err, errlen, TakeError());
-  Py_XDECREF(args);
-  Py_XDECREF(kwargs);
-  Py_XDECREF(globals);
-  Py_XDECREF(klass);
-  Py_XDECREF(mod);
-  Py_XDECREF(spec);
-  Py_XDECREF(util);
-  return nullptr;
 }
 
 // obj.compute(state, ref, t, dt) -> 6 numbers into out. 0 on success, else -1
