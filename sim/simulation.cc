@@ -86,6 +86,10 @@ struct Simulation::VehicleRun {
   double* added_mass = nullptr;
   double* accel = nullptr;
   double* current = nullptr;
+  double* ref = nullptr;
+  double* ref_dot = nullptr;
+  const double* cmd = nullptr;  // "thruster_cmd" when an allocator or actuator made it
+  int cmd_size = 0;
   double* potential = nullptr;  // "potential_energy" when a plugin publishes it
   std::vector<std::unique_ptr<PluginInstance>> plugins;
   // The contributors to "wrench", in the order they add to it: [0] the held
@@ -215,8 +219,8 @@ void Simulation::Build(bool echo_warnings) {
     v->entry = &entry;
     v->state = v->bus.Get(FATHOM_SIG_STATE, FATHOM_STATE_SIZE);
     v->state_meas = v->bus.Get(FATHOM_SIG_STATE_MEAS, FATHOM_STATE_SIZE);
-    v->bus.Get(FATHOM_SIG_REF, FATHOM_STATE_SIZE);
-    v->bus.Get(FATHOM_SIG_REF_DOT, FATHOM_STATE_SIZE);
+    v->ref = v->bus.Get(FATHOM_SIG_REF, FATHOM_STATE_SIZE);
+    v->ref_dot = v->bus.Get(FATHOM_SIG_REF_DOT, FATHOM_STATE_SIZE);
     v->tau = v->bus.Get(FATHOM_SIG_TAU, 6);
     v->wrench = v->bus.Get(FATHOM_SIG_WRENCH, 6);
     v->added_mass = v->bus.Get(FATHOM_SIG_ADDED_MASS, 36);
@@ -274,6 +278,8 @@ void Simulation::Build(bool echo_warnings) {
     for (auto& p : v->plugins)
       if (p->kind() == FATHOM_KIND_ENVIRONMENT) add(p.get());
     v->potential = v->bus.Size(FATHOM_SIG_POTENTIAL) == 1 ? v->bus.Get(FATHOM_SIG_POTENTIAL, 1) : nullptr;
+    v->cmd_size = std::max(0, v->bus.Size("thruster_cmd"));
+    v->cmd = v->cmd_size > 0 ? v->bus.Get("thruster_cmd", v->cmd_size) : nullptr;
     v->ledger = EnergyLedger(std::move(roles));
   }
 }
@@ -486,11 +492,17 @@ void Simulation::CheckFinite(const VehicleRun& v) const {
 void Simulation::RunPhase(int kind) {
   const double t = time();
   for (auto& p : world_plugins_)
-    if (p->kind() == kind && p->Due(step_)) p->Step(t, step_);
+    if (p->kind() == kind && p->Due(step_)) {
+      p->Step(t, step_);
+      CheckOutputs(*p, t);
+    }
   if (kind == FATHOM_KIND_CONTROLLER && controller_hook_) controller_hook_(t, step_);
   for (auto& v : vehicles_) {
     for (auto& p : v->plugins)
-      if (p->kind() == kind && p->Due(step_)) p->Step(t, step_);
+      if (p->kind() == kind && p->Due(step_)) {
+        p->Step(t, step_);
+        CheckOutputs(*p, t);
+      }
     if (kind == FATHOM_KIND_CONTROLLER) {
       // Owned DOFs of every controller into "tau" (zero-order hold between updates).
       for (auto& p : v->plugins) {
@@ -613,6 +625,48 @@ math::Vector6d Simulation::Acceleration(const VehicleRun& v, const math::Vector6
   return nu_dot;
 }
 
+void Simulation::CheckOutputs(const PluginInstance& p, double t, const char* when) const {
+  const auto fail = [&](const std::string& where, double x) {
+    char buf[96];
+    std::snprintf(buf, sizeof buf, " at t=%.9g s", t);
+    throw PluginRuntimeError(spec().path + ": " + p.Label() + " wrote " + (std::isnan(x) ? "NaN" : "an infinite value") +
+                             " to " + where + when + buf + " (every plugin output must be finite)");
+  };
+  const auto check = [&](const VehicleRun& v, const double* x, int n, const char* signal, const char* const* names) {
+    for (int i = 0; i < n; ++i)
+      if (!std::isfinite(x[i]))
+        fail(std::string(signal) + " " + (names ? names[i] : std::to_string(i)) + " of vehicle '" + v.name() + "'",
+             x[i]);
+  };
+  const int kind = p.kind();
+  if (kind == FATHOM_KIND_CONTROLLER) {
+    for (int k = 0; k < 6; ++k)
+      if (p.owned()[k] && !std::isfinite(p.wrench_out()[k]))
+        fail(std::string("its wrench ") + marine::kWrenchNames[k], p.wrench_out()[k]);
+    return;
+  }
+  for (const auto& v : vehicles_) {
+    if (p.plugin().vehicle >= 0 && v->entry != &model_->vehicles()[static_cast<size_t>(p.plugin().vehicle)]) continue;
+    switch (kind) {
+      case FATHOM_KIND_SENSOR: check(*v, v->state_meas, FATHOM_STATE_SIZE, "state_meas", kStateNames.data()); break;
+      case FATHOM_KIND_GUIDANCE:
+        check(*v, v->ref, FATHOM_STATE_SIZE, "ref", kStateNames.data());
+        check(*v, v->ref_dot, FATHOM_STATE_SIZE, "ref_dot", kStateNames.data());
+        break;
+      case FATHOM_KIND_ALLOCATOR:
+        if (v->cmd) check(*v, v->cmd, v->cmd_size, "thruster_cmd", nullptr);
+        break;
+      case FATHOM_KIND_ACTUATOR: check(*v, v->wrench, 6, "wrench", marine::kWrenchNames.data()); break;
+      case FATHOM_KIND_ENVIRONMENT:
+        check(*v, v->wrench, 6, "wrench", marine::kWrenchNames.data());
+        check(*v, v->current, 6, "current", nullptr);
+        if (!*when) check(*v, v->added_mass, 36, "added_mass", nullptr);  // stages hold M_A
+        break;
+      default: break;
+    }
+  }
+}
+
 void Simulation::RunEnvironment() {
   // Phase 7, recording what each source adds to each vehicle's wrench.
   const double t = time();
@@ -629,6 +683,7 @@ void Simulation::RunEnvironment() {
     if (p->Due(step_)) {
       for (auto& v : vehicles_) std::memcpy(v->sources[j].c, v->wrench, sizeof before);
       p->Step(t, step_);
+      CheckOutputs(*p, t);
       for (auto& v : vehicles_)
         for (int k = 0; k < 6; ++k) v->sources[j].c[k] = v->wrench[k] - v->sources[j].c[k];
     } else {
@@ -645,6 +700,7 @@ void Simulation::RunEnvironment() {
       if (p->Due(step_)) {
         std::memcpy(before, v->wrench, sizeof before);
         p->Step(t, step_);
+        CheckOutputs(*p, t);
         for (int k = 0; k < 6; ++k) c[k] = v->wrench[k] - before[k];
       } else {
         for (int k = 0; k < 6; ++k) v->wrench[k] += c[k];
@@ -672,7 +728,10 @@ void Simulation::EvaluateEnvironment(double t, int stage) {
     const bool staged = vehicles_.empty() ? false : vehicles_[0]->sources[j].staged;
     for (auto& v : vehicles_)
       if (v->rk4) std::memcpy(v->before, v->wrench, sizeof v->before);
-    if (staged) p->Evaluate(t, step_, stage);
+    if (staged) {
+      p->Evaluate(t, step_, stage);
+      CheckOutputs(*p, t, " in a stage evaluation");
+    }
     for (auto& v : vehicles_)
       if (v->rk4) add(*v, j, staged, v->before);
     ++j;
@@ -685,7 +744,10 @@ void Simulation::EvaluateEnvironment(double t, int stage) {
       if (p->kind() != FATHOM_KIND_ENVIRONMENT) continue;
       const bool staged = v->sources[i].staged;
       std::memcpy(before, v->wrench, sizeof before);
-      if (staged) p->Evaluate(t, step_, stage);
+      if (staged) {
+        p->Evaluate(t, step_, stage);
+        CheckOutputs(*p, t, " in a stage evaluation");
+      }
       add(*v, i, staged, before);
       ++i;
     }

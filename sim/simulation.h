@@ -147,6 +147,8 @@ class Simulation {
   void BuildBodies();
   void RunPhase(int kind);
   void RunEnvironment();
+  // Throws PluginRuntimeError naming p if what it just wrote holds NaN or Inf.
+  void CheckOutputs(const PluginInstance& p, double t, const char* when = "") const;
   void EvaluateEnvironment(double t, int stage);
   void MarkContacts();
   void IntegrateRk4(double h);
