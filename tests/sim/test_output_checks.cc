@@ -68,6 +68,15 @@ TEST(OutputChecks, AtAnRk4StageToo) {
   EXPECT_NEAR(t, 1.2, 1e-9);
 }
 
+TEST(OutputChecks, NanAtTheLastStepIsCaughtToo) {
+  // The last step runs every phase (and logs) without integrating: a NaN
+  // there must not end the run as a success.
+  double t = 0;
+  const std::string msg = RunUntilError(World("<plugin file=\"test_nan_ctrl\" at=\"2.0\"/>"), &t);
+  EXPECT_NE(msg.find("test_nan_ctrl"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("t=2 s"), std::string::npos) << msg;
+}
+
 TEST(OutputChecks, FinitePluginsRunToTheEnd) {
   double t = 0;
   EXPECT_EQ(RunUntilError(World("<plugin file=\"test_nan_ctrl\" at=\"10\"/>"), &t), "");
