@@ -1,4 +1,4 @@
-// One plugin instance in one running state: the host side of plugin ABI v2.
+// One plugin instance in one running state: the host side of plugin ABI v3.
 // It validates the world file's parameters against the plugin's descriptor,
 // creates and configures the instance, steps, resets and finishes it, and
 // saves and restores its state (the plugin's bytes and the controller output

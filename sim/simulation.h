@@ -2,7 +2,7 @@
 // the fixed step phases that advance it (docs/architecture.md, "The step").
 //
 // The state is everything that changes: the Bullet bodies, every bus, every
-// plugin instance's running state (through plugin ABI v2), the controllers'
+// plugin instance's running state (through the plugin ABI), the controllers'
 // held outputs, the random streams inside plugins, time, the step counter and
 // the metrics of a finished run. The model is shared and never changes, so
 // Reset, Clone and SaveState/RestoreState are cheap and exact: a reset run, a
@@ -65,7 +65,7 @@ class Simulation {
   Simulation& operator=(const Simulation&) = delete;
 
   // Back to t = 0 with world seed `seed`: bodies at their start poses, buses
-  // as configured, every plugin reset (plugin ABI v2), metrics cleared. Logs
+  // as configured, every plugin reset (plugin ABI), metrics cleared. Logs
   // that were open are flushed and closed (they hold the episode before);
   // OpenLogs again to log the next one. Throws PluginRuntimeError.
   void Reset(uint64_t seed);

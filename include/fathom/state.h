@@ -1,4 +1,4 @@
-// Running state of a plugin, written out and read back (plugin ABI v2).
+// Running state of a plugin, written out and read back (plugin ABI v2 and later).
 //
 // A C++ plugin lists the members its Step changes in one visitor:
 //
