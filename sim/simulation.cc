@@ -111,7 +111,7 @@ struct Simulation::VehicleRun {
   Eigen::Vector4d q0, q, dq_sum;
   math::Vector6d nu0, nu, dnu_sum;
   double saved[12 + 6 + 6 + 36];
-  double before[6];  // the wrench before a world plugin's stage evaluation
+  double before[6];  // the wrench before an environment plugin runs (RunEnvironment)
   struct Column {
     std::string name;
     const double* value;
@@ -543,7 +543,7 @@ bool Simulation::Step() {
   for (auto& v : vehicles_)
     for (int k = 0; k < 6; ++k) v->wrench[k] = v->entry->has_actuator ? 0.0 : v->tau[k];
   RunPhase(FATHOM_KIND_ACTUATOR);
-  RunEnvironment();
+  RunEnvironment(time(), 1);
   for (auto& v : vehicles_) Observe(*v);
   // Record: the state at t with everything computed for the step that starts at t.
   if (step_ % model_->log_period() == 0)
@@ -667,88 +667,64 @@ void Simulation::CheckOutputs(const PluginInstance& p, double t, const char* whe
   }
 }
 
-void Simulation::RunEnvironment() {
-  // Phase 7, recording what each source adds to each vehicle's wrench.
-  const double t = time();
-  // A plugin with a rate that is not due this step holds its last
-  // contribution (its c, part of the running state).
+void Simulation::RunEnvironment(double t, int stage) {
+  // Stage 1 is phase 7 of the step (every vehicle): each plugin due this step
+  // runs, and what it adds to each vehicle's wrench is recorded as its source's
+  // contribution c; a plugin with a rate that is not due holds its last c
+  // (part of the running state). Stages 2-4 are the RK4 stages (RK4 vehicles
+  // only): the wrench starts from the held actuator wrench, the staged plugins
+  // are evaluated at the stage state on the bus, the others' c are held.
+  const bool at_step = stage == 1;
+  const auto active = [&](const VehicleRun& v) { return at_step || v.rk4; };
   for (auto& v : vehicles_) {
-    std::memcpy(v->sources[0].c, v->wrench, sizeof v->sources[0].c);
-    if (v->potential) *v->potential = 0.0;  // publishers add theirs
-  }
-  size_t j = 1;  // the first world plugin's source
-  double before[6];
-  for (auto& p : world_plugins_) {
-    if (p->kind() != FATHOM_KIND_ENVIRONMENT) continue;
-    if (p->Due(step_)) {
-      for (auto& v : vehicles_) std::memcpy(v->sources[j].c, v->wrench, sizeof before);
-      p->Step(t, step_);
-      CheckOutputs(*p, t);
-      for (auto& v : vehicles_)
-        for (int k = 0; k < 6; ++k) v->sources[j].c[k] = v->wrench[k] - v->sources[j].c[k];
+    if (!active(*v)) continue;
+    if (at_step) {
+      std::memcpy(v->sources[0].c, v->wrench, sizeof v->sources[0].c);
+      if (v->potential) *v->potential = 0.0;  // publishers add theirs
     } else {
-      for (auto& v : vehicles_)
-        for (int k = 0; k < 6; ++k) v->wrench[k] += v->sources[j].c[k];
-    }
-    ++j;
-  }
-  for (auto& v : vehicles_) {
-    size_t i = j;
-    for (auto& p : v->plugins) {
-      if (p->kind() != FATHOM_KIND_ENVIRONMENT) continue;
-      double* c = v->sources[i].c;
-      if (p->Due(step_)) {
-        std::memcpy(before, v->wrench, sizeof before);
-        p->Step(t, step_);
-        CheckOutputs(*p, t);
-        for (int k = 0; k < 6; ++k) c[k] = v->wrench[k] - before[k];
-      } else {
-        for (int k = 0; k < 6; ++k) v->wrench[k] += c[k];
-      }
-      ++i;
+      std::memcpy(v->wrench, v->sources[0].c, sizeof v->sources[0].c);
     }
   }
-}
-
-void Simulation::EvaluateEnvironment(double t, int stage) {
-  // The environment at a stage: the held sources as they were at the step's
-  // start, the staged ones evaluated at the stage state on the bus.
-  for (auto& v : vehicles_)
-    if (v->rk4) std::memcpy(v->wrench, v->sources[0].c, sizeof v->sources[0].c);
-  const auto add = [&](VehicleRun& v, size_t i, bool evaluated, const double* before) {
-    double* c = v.sources[i].c;
-    if (evaluated)
-      for (int k = 0; k < 6; ++k) c[k] = v.wrench[k] - before[k];
-    else
-      for (int k = 0; k < 6; ++k) v.wrench[k] += c[k];
+  const auto run = [&](PluginInstance& p) {
+    if (at_step) {
+      p.Step(t, step_);
+      CheckOutputs(p, t);
+    } else {
+      p.Evaluate(t, step_, stage);
+      CheckOutputs(p, t, " in a stage evaluation");
+    }
   };
-  size_t j = 1;
+  // Source i of v after p ran (fresh) or held.
+  const auto account = [](VehicleRun& v, size_t i, bool fresh) {
+    double* c = v.sources[i].c;
+    for (int k = 0; k < 6; ++k) {
+      if (fresh)
+        c[k] = v.wrench[k] - v.before[k];
+      else
+        v.wrench[k] += c[k];
+    }
+  };
+  size_t j = 1;  // the first world plugin's source
   for (auto& p : world_plugins_) {
     if (p->kind() != FATHOM_KIND_ENVIRONMENT) continue;
-    const bool staged = vehicles_.empty() ? false : vehicles_[0]->sources[j].staged;
+    // A stage happens only with an RK4 vehicle, so vehicles_[0] exists then.
+    const bool fresh = at_step ? p->Due(step_) : vehicles_[0]->sources[j].staged;
     for (auto& v : vehicles_)
-      if (v->rk4) std::memcpy(v->before, v->wrench, sizeof v->before);
-    if (staged) {
-      p->Evaluate(t, step_, stage);
-      CheckOutputs(*p, t, " in a stage evaluation");
-    }
+      if (active(*v)) std::memcpy(v->before, v->wrench, sizeof v->before);
+    if (fresh) run(*p);
     for (auto& v : vehicles_)
-      if (v->rk4) add(*v, j, staged, v->before);
+      if (active(*v)) account(*v, j, fresh);
     ++j;
   }
-  double before[6];
   for (auto& v : vehicles_) {
-    if (!v->rk4) continue;
+    if (!active(*v)) continue;
     size_t i = j;
     for (auto& p : v->plugins) {
       if (p->kind() != FATHOM_KIND_ENVIRONMENT) continue;
-      const bool staged = v->sources[i].staged;
-      std::memcpy(before, v->wrench, sizeof before);
-      if (staged) {
-        p->Evaluate(t, step_, stage);
-        CheckOutputs(*p, t, " in a stage evaluation");
-      }
-      add(*v, i, staged, before);
+      const bool fresh = at_step ? p->Due(step_) : v->sources[i].staged;
+      std::memcpy(v->before, v->wrench, sizeof v->before);
+      if (fresh) run(*p);
+      account(*v, i, fresh);
       ++i;
     }
   }
@@ -815,7 +791,7 @@ void Simulation::IntegrateRk4(double h) {
         v->state[FATHOM_ROLL] = v->state[FATHOM_PITCH] = 0.0;
       }
     }
-    EvaluateEnvironment(t + kA[stage - 1] * h, stage);
+    RunEnvironment(t + kA[stage - 1] * h, stage);
     for (auto& v : vehicles_) {
       if (!v->rk4) continue;
       Eigen::Vector3d dp;

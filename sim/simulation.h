@@ -146,10 +146,10 @@ class Simulation {
   void Build(bool echo_warnings);
   void BuildBodies();
   void RunPhase(int kind);
-  void RunEnvironment();
+  // The environment phase at the step (stage 1) or at an RK4 stage (2-4) at time t.
+  void RunEnvironment(double t, int stage);
   // Throws PluginRuntimeError naming p if what it just wrote holds NaN or Inf.
   void CheckOutputs(const PluginInstance& p, double t, const char* when = "") const;
-  void EvaluateEnvironment(double t, int stage);
   void MarkContacts();
   void IntegrateRk4(double h);
   void Observe(VehicleRun& v);

@@ -113,21 +113,21 @@ class Restoring {
   }
 
   void Step(const fathom::StepInfo&) {
-    const fathom::restoring::SubmergedState sub = AddForce();
+    const Eigen::Vector3d p = Position();
+    const Eigen::Matrix3d R = Attitude();
+    const fathom::restoring::SubmergedState sub = AddForce(p, R);
     fraction_ = sub.fraction;
-    const Eigen::Vector3d p(state_[FATHOM_X], state_[FATHOM_Y], state_[FATHOM_Z]);
-    *potential_ += fathom::restoring::Potential(model_, sub, p, Attitude());  // the host zeroes it each step
+    *potential_ += fathom::restoring::Potential(model_, sub, p, R);  // the host zeroes it each step
   }
   // The same wrench at an RK4 stage's state.
-  void Evaluate(const fathom::StageInfo&) const { AddForce(); }
+  void Evaluate(const fathom::StageInfo&) const { AddForce(Position(), Attitude()); }
 
  private:
+  Eigen::Vector3d Position() const { return {state_[FATHOM_X], state_[FATHOM_Y], state_[FATHOM_Z]}; }
   Eigen::Matrix3d Attitude() const {
     return fathom::math::Rzyx(state_[FATHOM_ROLL], state_[FATHOM_PITCH], state_[FATHOM_YAW]);
   }
-  fathom::restoring::SubmergedState AddForce() const {
-    const Eigen::Vector3d p(state_[FATHOM_X], state_[FATHOM_Y], state_[FATHOM_Z]);
-    const Eigen::Matrix3d R = Attitude();
+  fathom::restoring::SubmergedState AddForce(const Eigen::Vector3d& p, const Eigen::Matrix3d& R) const {
     const fathom::restoring::SubmergedState sub = fathom::restoring::Submersion(model_, p, R);
     const auto tau = fathom::restoring::RestoringWrench(model_, sub, R);
     for (int i = 0; i < 6; ++i) wrench_[i] += tau[i];
