@@ -1,7 +1,8 @@
 // The vector environment's C++ core (python/src/vector_env.h) without Python:
 // BlueROV2 Heavy with hydrodynamics, restoring and eight thrusters with rotor
 // dynamics (worlds/python/rov_thrusters.world), thrust actions at 10 Hz, N
-// envs on 1 or 2 threads. Counters: vehicle_steps/s (physics steps x envs per
+// envs on 1 or 2 threads, at the world's 20 ms RK4 step (within 0.1 % of the
+// reference with thruster dynamics: test_integrator). Counters: vehicle_steps/s (physics steps x envs per
 // wall second) and rtf (simulated vehicle-seconds per wall second).
 //   build/bin/bench_vector_env [--benchmark_min_time=2]
 //   FATHOM_BENCH_STEP=0.005 build/bin/bench_vector_env   (another physics step)

@@ -1,10 +1,13 @@
 #!/usr/bin/python3
 """Throughput of fathom.VectorEnv (issue 13's numbers; a benchmark, not a test).
 
-    PYTHONPATH=build/python /usr/bin/python3 bench/bench_vector_env.py [--step 0.001] [--seconds 2] [--quick]
+    PYTHONPATH=build/python /usr/bin/python3 bench/bench_vector_env.py [--step S] [--seconds 2] [--sizes 1,64,256,1024]
 
 World: worlds/python/rov_thrusters.world (BlueROV2 Heavy, hydrodynamics, restoring,
-eight thrusters with first-order rotor dynamics), random thrust commands at 10 Hz.
+eight thrusters with first-order rotor dynamics), random thrust commands at 10 Hz,
+at the world's physics step (20 ms, RK4: the step tests/sim/test_integrator.cc,
+ThrustersWithin0p1PercentAtThePythonBenchmarkStep, keeps within 0.1 % of the
+reference) unless --step says otherwise.
 Reports, per N and thread count: vehicle-steps/s (physics steps x vehicles per wall
 second), the aggregate real-time factor (simulated vehicle-seconds per wall second),
 the speed-up from one thread to two, Python's share of VectorEnv.step() at N = 64, the
@@ -30,9 +33,13 @@ WORLD = os.path.join(ROOT, "worlds", "python", "rov_thrusters.world")
 URDF = os.path.join(ROOT, "models", "bluerov2_heavy", "bluerov2_heavy.urdf")
 
 
+def step_overrides(step):
+    return {"physics.step": step} if step else {}
+
+
 def vector_rate(n, threads, step, seconds):
     env = fathom.VectorEnv(WORLD, num_envs=n, action="thrust", control_rate=10, threads=threads,
-                           overrides={"physics.step": step}, max_episode_steps=10**9)
+                           overrides=step_overrides(step), max_episode_steps=10**9)
     env.reset(seed=0)
     rng = np.random.default_rng(0)
     a = rng.uniform(-20, 20, (n, 8))
@@ -43,7 +50,7 @@ def vector_rate(n, threads, step, seconds):
         k += 1
     wall = time.perf_counter() - t0
     steps = k * env._core.period * n
-    return steps / wall, steps * step / wall, env
+    return steps / wall, steps * env._core.dt / wall, env
 
 
 class _TimedCore:
@@ -63,7 +70,7 @@ class _TimedCore:
 
 def python_share(n, step, iters, task=None):
     kw = dict(task=task) if task else dict(world=WORLD, action="thrust", control_rate=10)
-    env = fathom.VectorEnv(num_envs=n, overrides={"physics.step": step}, max_episode_steps=10**9, **kw)
+    env = fathom.VectorEnv(num_envs=n, overrides=step_overrides(step), max_episode_steps=10**9, **kw)
     env.reset(seed=0)
     a = np.random.default_rng(0).uniform(-1 if task else -20, 1 if task else 20,
                                          (n,) + env.single_action_space.shape)
@@ -106,11 +113,13 @@ def world_step_cost(path, n_vehicles, seconds):
 
 def main():
     ap = argparse.ArgumentParser()
-    ap.add_argument("--step", type=float, default=0.001, help="physics step, s")
+    ap.add_argument("--step", type=float, default=None, help="physics step, s (default: the world's)")
     ap.add_argument("--seconds", type=float, default=2.0, help="wall seconds per measurement")
     ap.add_argument("--sizes", default="1,64,256,1024")
     args = ap.parse_args()
     cores = os.cpu_count()
+    if args.step is None:
+        args.step = fathom.World(WORLD).dt
     print("fathom.VectorEnv on %d cores, physics step %g s, thrust actions at 10 Hz" % (cores, args.step))
     print("| N | threads | vehicle-steps/s | aggregate RTF (vehicle-s per s) | speed-up 1->2 threads |")
     print("|---|---|---|---|---|")

@@ -85,6 +85,10 @@ std::shared_ptr<const Model> Model::Compile(const WorldSpec& spec, PluginLoader*
     } catch (const InputError& e) {
       throw InputError(w.path, vs.line, "vehicle '" + vs.name + "': " + e.what());
     }
+    // <vehicle mass_scale>: every body quantity below (M_RB, the plugins'
+    // vehicle info, Bullet's body) reads the scaled mass and inertia.
+    v.model.mass *= vs.mass_scale;
+    v.model.inertia_com *= vs.mass_scale;
     // The body origin's rigid-body mass matrix, in FRD (sim/rigid_body.h uses the same).
     const Eigen::Matrix3d& F = frames::FrdFromFlu();
     const Eigen::Vector3d r_g = F * v.model.com;
@@ -186,6 +190,8 @@ std::shared_ptr<const Model> Model::Compile(const WorldSpec& spec, PluginLoader*
   for (const VehicleEntry& v : m->vehicles_) {
     mix(v.spec.name);
     mix(v.model.path);
+    std::snprintf(buf, sizeof buf, "%.17g", v.spec.mass_scale);
+    mix(buf);
     for (const PluginModel& p : v.plugins) mix_plugin(p);
   }
   for (const PluginModel& p : m->world_plugins_) mix_plugin(p);

@@ -138,9 +138,9 @@ std::shared_ptr<const PluginLibrary> PluginLoader::Load(const std::string& path)
               "save_state, load_state and destroy are required)";
   } else if (d->kind < FATHOM_KIND_SENSOR || d->kind > FATHOM_KIND_ENVIRONMENT) {
     problem = "it declares an unknown kind " + std::to_string(d->kind);
-  } else if (d->evaluate && d->kind != FATHOM_KIND_ENVIRONMENT) {
-    problem = "it has a stage evaluation (`evaluate`) but is not an environment plugin: only the environment is "
-              "evaluated at the integrator's intermediate states";
+  } else if (d->evaluate && d->kind != FATHOM_KIND_ENVIRONMENT && d->kind != FATHOM_KIND_ACTUATOR) {
+    problem = "it has a stage evaluation (`evaluate`) but is neither an actuator nor an environment plugin: only "
+              "the forces on the body are evaluated at the integrator's intermediate states";
   }
   if (!problem.empty()) throw InputError(path + ": plugin refused: " + problem);
   lib->desc = d;

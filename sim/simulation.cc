@@ -101,6 +101,18 @@ struct Simulation::VehicleRun {
     double c[6] = {0, 0, 0, 0, 0, 0};
   };
   std::vector<Source> sources;
+  // The vehicle's actuator plugins, for the RK4 stages: each one's
+  // contribution at the step (held at the stages unless it is staged), and
+  // the wrench they start from (tau without actuators, else zero, plus any
+  // world actuator). Used only when some actuator is staged.
+  struct Actuator {
+    PluginInstance* plugin = nullptr;
+    bool staged = false;
+    double c[6] = {0, 0, 0, 0, 0, 0};
+  };
+  std::vector<Actuator> actuators;
+  bool actuators_staged = false;
+  double actuator_base[6] = {0, 0, 0, 0, 0, 0};
   EnergyLedger ledger;
   // One RK4 step: the start (p0, q0 = R_NED_FRD as w x y z, nu0), the stage
   // state, the weighted sum of the stage derivatives, and the bus signals the
@@ -277,6 +289,14 @@ void Simulation::Build(bool echo_warnings) {
       if (p->kind() == FATHOM_KIND_ENVIRONMENT) add(p.get());
     for (auto& p : v->plugins)
       if (p->kind() == FATHOM_KIND_ENVIRONMENT) add(p.get());
+    for (auto& p : v->plugins) {
+      if (p->kind() != FATHOM_KIND_ACTUATOR) continue;
+      VehicleRun::Actuator a;
+      a.plugin = p.get();
+      a.staged = spec().integrator == WorldSpec::Integrator::kRk4 && p->evaluated_at_stages();
+      v->actuators_staged = v->actuators_staged || a.staged;
+      v->actuators.push_back(a);
+    }
     v->potential = v->bus.Size(FATHOM_SIG_POTENTIAL) == 1 ? v->bus.Get(FATHOM_SIG_POTENTIAL, 1) : nullptr;
     v->cmd_size = std::max(0, v->bus.Size("thruster_cmd"));
     v->cmd = v->cmd_size > 0 ? v->bus.Get("thruster_cmd", v->cmd_size) : nullptr;
@@ -498,6 +518,19 @@ void Simulation::RunPhase(int kind) {
     }
   if (kind == FATHOM_KIND_CONTROLLER && controller_hook_) controller_hook_(t, step_);
   for (auto& v : vehicles_) {
+    if (kind == FATHOM_KIND_ACTUATOR && v->actuators_staged) {
+      // Each actuator's contribution, for the RK4 stages (RunEnvironment).
+      std::memcpy(v->actuator_base, v->wrench, sizeof v->actuator_base);
+      for (auto& a : v->actuators) {
+        std::memcpy(v->before, v->wrench, sizeof v->before);
+        if (a.plugin->Due(step_)) {
+          a.plugin->Step(t, step_);
+          CheckOutputs(*a.plugin, t);
+        }
+        for (int k = 0; k < 6; ++k) a.c[k] = v->wrench[k] - v->before[k];
+      }
+      continue;
+    }
     for (auto& p : v->plugins)
       if (p->kind() == kind && p->Due(step_)) {
         p->Step(t, step_);
@@ -681,6 +714,18 @@ void Simulation::RunEnvironment(double t, int stage) {
     if (at_step) {
       std::memcpy(v->sources[0].c, v->wrench, sizeof v->sources[0].c);
       if (v->potential) *v->potential = 0.0;  // publishers add theirs
+    } else if (v->actuators_staged) {
+      // The actuators at the stage: staged ones evaluated, the others held.
+      std::memcpy(v->wrench, v->actuator_base, sizeof v->actuator_base);
+      for (const auto& a : v->actuators) {
+        if (a.staged) {
+          a.plugin->Evaluate(t, step_, stage);
+          CheckOutputs(*a.plugin, t, " in a stage evaluation");
+        } else {
+          for (int k = 0; k < 6; ++k) v->wrench[k] += a.c[k];
+        }
+      }
+      std::memcpy(v->sources[0].c, v->wrench, sizeof v->sources[0].c);
     } else {
       std::memcpy(v->wrench, v->sources[0].c, sizeof v->sources[0].c);
     }

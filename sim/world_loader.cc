@@ -396,7 +396,8 @@ WorldSpec Parse(XMLDocument& doc, const std::string& path, const std::vector<Set
   for (const XMLElement* v = root->FirstChildElement("vehicle"); v; v = v->NextSiblingElement("vehicle")) {
     VehicleSpec vs;
     vs.line = v->GetLineNum();
-    ck.Attributes(v, {"name", "model", "mode"}, {"name", "model"});
+    ck.Attributes(v, {"name", "model", "mode", "mass_scale"}, {"name", "model"});
+    vs.mass_scale = ck.Number(v, "mass_scale", 1.0, 0.0, 100.0, true);
     if (const char* mode = v->Attribute("mode")) {
       const std::string m = mode;
       if (m != "6dof" && m != "planar")

@@ -35,6 +35,9 @@ struct VehicleSpec {
   // Planar 3-DOF mode (thesis section 3.4): surge, sway and yaw only, at constant
   // depth, level; heave, roll and pitch accelerations are held at zero.
   bool planar = false;
+  // <vehicle mass_scale>: the URDF's mass and its inertia about the CoG times
+  // this factor (the CoG stays), for payload studies and domain randomization.
+  double mass_scale = 1.0;
   std::vector<PluginSpec> plugins;
   int line = 0;
 };

@@ -30,8 +30,9 @@
  * state returns 0 from state_size). A version-1 plugin is refused at load time
  * with a message saying this.
  *
- * Changes from version 2: `evaluate`, the stage evaluation of environment
- * plugins (optional; NULL keeps the plugin's contribution held over the step).
+ * Changes from version 2: `evaluate`, the stage evaluation of actuator and
+ * environment plugins (optional; NULL keeps the plugin's contribution held
+ * over the step).
  * The host's 4th-order integrator (<physics integrator="rk4">) evaluates the
  * environment at the intermediate states of each step through it. The
  * descriptor grew, so a version-2 plugin is refused at load time: rebuilding
@@ -226,13 +227,16 @@ typedef struct fathom_plugin_desc {
   int32_t (*reset)(void* self, uint64_t seed);
   /* Return 0 on success; nonzero after host->error stops the run. */
   int32_t (*step)(void* self, const fathom_step_info* info);
-  /* Optional, environment plugins only (NULL otherwise, or when the output
-   * may be held over a physics step). The stage evaluation of the 4th-order
-   * integrator: the host has written an intermediate state of the step into
-   * the bus signal "state" (and the world's other vehicles' states) and the
-   * other plugins' held outputs into "wrench"; evaluate adds this plugin's
-   * force at that state and at time info->t to "wrench", exactly as step
-   * would, and may write "current" and "added_mass" as step does. It has no
+  /* Optional, actuator and environment plugins only (NULL otherwise, or when
+   * the output may be held over a physics step). The stage evaluation of the
+   * 4th-order integrator: the host has written an intermediate state of the
+   * step into the bus signal "state" (and the world's other vehicles' states)
+   * and the other plugins' held outputs into "wrench"; evaluate adds this
+   * plugin's force at that state and at time info->t to "wrench", exactly as
+   * step would, and an environment plugin may write "current" and
+   * "added_mass" as step does. Actuators are evaluated first, from the
+   * wrench before the actuate phase (tau for a vehicle without actuators, else
+   * zero), with the commands of the step held; then the environment. It has no
    * side effects: it changes no running state (no random draws, no filters,
    * no log values) and writes no other signal, so a step with stages leaves
    * the plugin exactly as step alone would. The host restores "state",

@@ -6,7 +6,7 @@
 //   template <class S> void State(S& s) { s(a_, b_); }    // its running state (<fathom/state.h>)
 //   void Reset(uint64_t seed);                            // optional, see below
 //   void Step(const fathom::StepInfo& info);
-//   void Evaluate(const fathom::StageInfo& stage) const;   // optional, environment plugins
+//   void Evaluate(const fathom::StageInfo& stage) const;   // optional, actuator/environment plugins
 //   void Finish(fathom::Host& host);                       // optional
 // and one line registering it:
 //   FATHOM_PLUGIN(MyPlugin, "my_plugin", FATHOM_KIND_ENVIRONMENT, "1.0.0", "what it does");

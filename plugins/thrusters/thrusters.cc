@@ -14,7 +14,11 @@
 //   "thruster_limits"    2n  out  at configure: per thruster min and max steady thrust (N), from the
 //                                 curve at min_rpm and max_rpm
 //   "thruster_rpm"       n   out  rotor speed acting this step
-//   "thruster_thrust"    n   out  thrust acting this step (N)
+//   "thruster_thrust"    n   out  thrust acting at the step's start (N)
+// With <physics integrator="rk4"> the plugin is also evaluated at the RK4
+// stages (Evaluate): it adds the wrench of the rotors at the stage's time,
+// n(t0 + s) = the exact rotor solution from n(t0) for the held set-points, so
+// the integrator sees the rotor dynamics inside the step.
 // Log columns rpm_1..rpm_n (RPM) and thrust_1..thrust_n (N) read the last two
 // (the host writes a log row before the actuate phase, so a row shows the
 // values that acted during the previous step).
@@ -157,6 +161,12 @@ class Thrusters {
       rpm_[i] = bank_.rpm()[static_cast<size_t>(i)];
       thrust_[i] = bank_.thrust()[i];
     }
+  }
+
+  // An RK4 stage: the wrench of the rotors at the stage's time (only "wrench" changes).
+  void Evaluate(const fathom::StageInfo& stage) const {
+    const marine::Vector6d w = bank_.WrenchAt(stage.t - stage.t0);
+    for (int k = 0; k < 6; ++k) wrench_[k] += w[k];
   }
 
  private:

@@ -10,6 +10,7 @@
 #include <Python.h>
 
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <string>
 
@@ -194,6 +195,55 @@ __attribute__((visibility("default"))) int fathom_py_reset(void* obj, char* err,
   }
   Py_DECREF(r);
   return 0;
+}
+
+// pickle.dumps(obj.__dict__): the object's running state, into a malloc'd
+// buffer (*out, *n; the caller frees it). 0 on success, else -1 with the
+// traceback in err.
+__attribute__((visibility("default"))) int fathom_py_dumps(void* obj, char** out, size_t* n, char* err,
+                                                           size_t errlen) {
+  Gil gil;
+  PyObject* o = static_cast<PyObject*>(obj);
+  PyObject* pickle = PyImport_ImportModule("pickle");
+  PyObject* dict = pickle ? PyObject_GetAttrString(o, "__dict__") : nullptr;
+  PyObject* bytes = dict ? PyObject_CallMethod(pickle, "dumps", "O", dict) : nullptr;
+  int rc = -1;
+  char* data = nullptr;
+  Py_ssize_t size = 0;
+  if (bytes && PyBytes_AsStringAndSize(bytes, &data, &size) == 0) {
+    *out = static_cast<char*>(std::malloc(static_cast<size_t>(size) + 1));
+    std::memcpy(*out, data, static_cast<size_t>(size));
+    *n = static_cast<size_t>(size);
+    rc = 0;
+  } else {
+    SetError(err, errlen, "the controller's attributes (__dict__) cannot be pickled: " + TakeError());
+  }
+  Py_XDECREF(bytes);
+  Py_XDECREF(dict);
+  Py_XDECREF(pickle);
+  return rc;
+}
+
+// obj.__dict__ = pickle.loads(data) (cleared, then updated: the same object).
+__attribute__((visibility("default"))) int fathom_py_loads(void* obj, const char* data, size_t n, char* err,
+                                                           size_t errlen) {
+  Gil gil;
+  PyObject* o = static_cast<PyObject*>(obj);
+  PyObject* pickle = PyImport_ImportModule("pickle");
+  PyObject* bytes = PyBytes_FromStringAndSize(data, static_cast<Py_ssize_t>(n));
+  PyObject* state = pickle && bytes ? PyObject_CallMethod(pickle, "loads", "O", bytes) : nullptr;
+  PyObject* dict = state ? PyObject_GetAttrString(o, "__dict__") : nullptr;
+  int rc = -1;
+  if (dict && PyDict_Check(dict) && PyDict_Check(state)) {
+    PyDict_Clear(dict);
+    rc = PyDict_Update(dict, state);
+  }
+  if (rc != 0) SetError(err, errlen, "cannot restore the controller's attributes: " + TakeError());
+  Py_XDECREF(dict);
+  Py_XDECREF(state);
+  Py_XDECREF(bytes);
+  Py_XDECREF(pickle);
+  return rc;
 }
 
 __attribute__((visibility("default"))) void fathom_py_release(void* obj) {

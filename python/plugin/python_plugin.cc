@@ -16,8 +16,10 @@
 // starts Python once; inside a Python process (fathom.World) it uses the
 // running one. An exception in the Python code stops the run as a plugin
 // failure (exit code 4) with the Python traceback. The Python object's own
-// state is not part of fathom's saved running state: reset() is called on a
-// world reset; a clone or a restore starts a new object from the parameters.
+// state is its attributes (its __dict__): they are pickled into fathom's saved
+// running state, so a reset puts them back as the constructor left them (then
+// calls reset()), and a clone or a restore carries them over. An attribute
+// that cannot be pickled makes save_state fail with the Python error.
 //
 // The CPython calls live in fathom_python_impl.so (python_impl.cc), in the
 // folder python/ next to this plugin: it is loaded at configure time, after
@@ -28,10 +30,12 @@
 #include <fathom/text.h>
 
 #include <cctype>
+#include <cstdlib>
 #include <filesystem>
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #ifndef FATHOM_LIBPYTHON
@@ -48,6 +52,8 @@ struct Api {
   void* (*create)(const char*, const char*, const char*, char*, size_t) = nullptr;
   int (*compute)(void*, const double*, const double*, double, double, double*, char*, size_t) = nullptr;
   int (*reset)(void*, char*, size_t) = nullptr;
+  int (*dumps)(void*, char**, size_t*, char*, size_t) = nullptr;
+  int (*loads)(void*, const char*, size_t, char*, size_t) = nullptr;
   void (*release)(void*) = nullptr;
 };
 
@@ -83,7 +89,9 @@ const Api& LoadApi() {
   api.compute = reinterpret_cast<decltype(api.compute)>(dlsym(h, "fathom_py_compute"));
   api.reset = reinterpret_cast<decltype(api.reset)>(dlsym(h, "fathom_py_reset"));
   api.release = reinterpret_cast<decltype(api.release)>(dlsym(h, "fathom_py_release"));
-  if (!api.init || !api.create || !api.compute || !api.reset || !api.release) {
+  api.dumps = reinterpret_cast<decltype(api.dumps)>(dlsym(h, "fathom_py_dumps"));
+  api.loads = reinterpret_cast<decltype(api.loads)>(dlsym(h, "fathom_py_loads"));
+  if (!api.init || !api.create || !api.compute || !api.reset || !api.release || !api.dumps || !api.loads) {
     error = impl + ": missing entry points";
     throw std::runtime_error(error);
   }
@@ -153,12 +161,33 @@ class PythonController {
     ref_ = host.Signal(FATHOM_SIG_REF, FATHOM_STATE_SIZE);
   }
 
+  // The Python object's attributes, pickled (see the header).
   template <class S>
-  void State(S&) {}  // the Python object keeps its own (see the header)
+  void State(S& s) {
+    std::string bytes;
+    if constexpr (std::is_same_v<S, fathom::StateWriter>) bytes = Dumps();
+    s(bytes);
+    if constexpr (std::is_same_v<S, fathom::StateReader>)
+      if (s.ok()) Loads(bytes);
+  }
 
   void Reset(uint64_t) {
     char err[8192] = {};
     if (LoadApi().reset(obj_.get(), err, sizeof err) != 0) throw std::runtime_error(err);
+  }
+
+  std::string Dumps() const {
+    char err[8192] = {};
+    char* data = nullptr;
+    size_t n = 0;
+    if (LoadApi().dumps(obj_.get(), &data, &n, err, sizeof err) != 0) throw std::runtime_error(err);
+    std::string out(data, n);
+    std::free(data);
+    return out;
+  }
+  void Loads(const std::string& bytes) {
+    char err[8192] = {};
+    if (LoadApi().loads(obj_.get(), bytes.data(), bytes.size(), err, sizeof err) != 0) throw std::runtime_error(err);
   }
 
   void Step(const fathom::StepInfo& info) {

@@ -201,13 +201,68 @@ class World {
     return w;
   }
 
+  // The engine's saved state; with Python controllers, framed with theirs:
+  // kPyMagic, the engine's byte count (8 bytes, little-endian), the engine's
+  // bytes, then a pickle of (each controller's __dict__, the held commands
+  // owned_ and tau_ they and set_wrench wrote). The held commands matter: a
+  // controller at 10 Hz holds its output between updates.
+  static constexpr char kPyMagic[9] = "FATHOMPY";
+
   py::bytes SaveState() const {
     const std::vector<unsigned char> b = sim_->SaveState();
-    return py::bytes(reinterpret_cast<const char*>(b.data()), b.size());
+    if (controllers_.empty()) return py::bytes(reinterpret_cast<const char*>(b.data()), b.size());
+    py::list dicts;
+    for (const PyController& c : controllers_) {
+      if (!py::hasattr(c.obj, "__dict__"))
+        throw InputError("save_state: controller " + std::string(py::repr(c.obj)) +
+                         " has no __dict__ (its attributes are the state fathom saves)");
+      dicts.append(c.obj.attr("__dict__"));
+    }
+    py::bytes tail;
+    try {
+      tail = py::module_::import("pickle").attr("dumps")(py::make_tuple(dicts, owned_, tau_));
+    } catch (py::error_already_set& e) {
+      throw InputError("save_state: a Python controller's attributes cannot be pickled: " + std::string(e.what()));
+    }
+    std::string out(kPyMagic, 8);
+    const uint64_t n = b.size();
+    for (int k = 0; k < 8; ++k) out += static_cast<char>((n >> (8 * k)) & 0xff);
+    out.append(reinterpret_cast<const char*>(b.data()), b.size());
+    out += std::string(tail);
+    return py::bytes(out);
   }
   void RestoreState(const py::bytes& b) {
     const std::string s = b;
-    sim_->RestoreState(std::vector<unsigned char>(s.begin(), s.end()));
+    const bool framed = s.size() >= 16 && s.compare(0, 8, kPyMagic, 8) == 0;
+    if (!framed) {
+      if (!controllers_.empty())
+        throw InputError("restore_state: these bytes hold no Python controller state, but this world has " +
+                         std::to_string(controllers_.size()) + " Python controller(s) (saved before they were added?)");
+      sim_->RestoreState(std::vector<unsigned char>(s.begin(), s.end()));
+      return;
+    }
+    uint64_t n = 0;
+    for (int k = 0; k < 8; ++k) n |= static_cast<uint64_t>(static_cast<unsigned char>(s[8 + k])) << (8 * k);
+    if (n > s.size() - 16) throw InputError("restore_state: truncated state (" + std::to_string(s.size()) + " bytes)");
+    py::tuple t = py::module_::import("pickle").attr("loads")(py::bytes(s.substr(16 + n)));
+    py::list dicts = t[0];
+    if (dicts.size() != controllers_.size())
+      throw InputError("restore_state: the state was saved with " + std::to_string(dicts.size()) +
+                       " Python controller(s), this world has " + std::to_string(controllers_.size()));
+    auto owned = t[1].cast<std::vector<std::array<bool, 6>>>();
+    auto tau = t[2].cast<std::vector<std::array<double, 6>>>();
+    if (owned.size() != owned_.size() || tau.size() != tau_.size())
+      throw InputError("restore_state: the state was saved from a world with another number of vehicles");
+    // The engine first: it checks the bytes and leaves the state unchanged when they do not fit.
+    sim_->RestoreState(std::vector<unsigned char>(s.begin() + 16, s.begin() + 16 + static_cast<std::ptrdiff_t>(n)));
+    for (size_t i = 0; i < controllers_.size(); ++i) {
+      py::dict d = controllers_[i].obj.attr("__dict__");
+      d.clear();
+      d.attr("update")(dicts[i]);
+    }
+    owned_ = std::move(owned);
+    tau_ = std::move(tau);
+    for (int i = 0; i < sim_->num_vehicles(); ++i) Push(i);
   }
 
   py::array_t<double> State(const py::object& v) const {

@@ -63,6 +63,32 @@ class PythonPlugin(unittest.TestCase):
         c.run(0.5)
         self.assertGreater(c.time, w.time)
 
+    def test_object_state_survives_clone_restore_and_reset(self):
+        # A controller with history (an integral) as a world-file plugin: its
+        # attributes are pickled into the saved state.
+        module = os.path.relpath(os.path.join(ROOT, "python", "tests", "stateful_controller.py"),
+                                 os.path.dirname(WORLD))
+        text = re.sub(r'<plugin file="python".*?/>',
+                      '<plugin file="python" module="%s" class="SurgePI" rate="10" dofs="u"/>' % module,
+                      self.text, flags=re.S)
+        path = self.world(text, "stateful")
+        w = fathom.World(path)
+        w.step(1234)
+        saved = w.save_state()
+        c = w.clone()
+        tail = [w.step(100) and w.state().tobytes() for _ in range(9)]
+        self.assertEqual([c.step(100) and c.state().tobytes() for _ in range(9)], tail)
+        fresh = fathom.World(path)
+        fresh.restore_state(saved)
+        self.assertEqual([fresh.step(100) and fresh.state().tobytes() for _ in range(9)], tail)
+        # Reset: the attributes as the constructor left them (a rerun is bit for bit the first run).
+        first = fathom.World(path)
+        first.step(1234)
+        x = first.state().tobytes()
+        w.reset()
+        w.step(1234)
+        self.assertEqual(w.state().tobytes(), x)
+
     def test_exception_is_a_plugin_error_with_the_traceback(self):
         p = self.world(self.text.replace('class="Heading"', 'class="Faulty"'), "faulty")
         w = fathom.World(p)

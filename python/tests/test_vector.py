@@ -74,7 +74,7 @@ class RawEnv(unittest.TestCase):
             w = fathom.World(THRUST, seed=int(info["seed"][i]))
             for a in acts:
                 w.set_thrust("rov", a[i])
-                w.step(100)
+                w.step(round(env.control_dt / w.dt))
             self.assertEqual(env.save_state(i), w.save_state())
             self.assertEqual(env.raw_state[i].tobytes(), w.state().tobytes())
 
@@ -113,6 +113,32 @@ class Tasks(unittest.TestCase):
                 w.step(100)
             self.assertEqual(env.save_state(i), w.save_state())
             self.assertEqual(env.raw_state[i].tobytes(), w.measured_state().tobytes())
+
+    def test_mass_randomization(self):
+        # The vehicle's mass (a URDF value) through <vehicle mass_scale>: each env
+        # gets its own; the restoring plugin's buoyancy is the model's, so a
+        # heavier vehicle sinks (w > 0, NED) and a lighter one rises, in the
+        # order of the sampled masses; env i is the World with that env's values.
+        env = fathom.VectorEnv(THRUST, num_envs=3, seed=7, action="thrust", control_rate=10,
+                               randomize={"vehicle[rov].mass_scale": ("uniform", 0.7, 1.4)})
+        obs, info = env.reset(seed=7)
+        scales = [float(info["randomized"][i]["vehicle[rov].mass_scale"]) for i in range(3)]
+        self.assertEqual(len(set(scales)), 3)
+        self.assertTrue(all(0.7 <= x <= 1.4 for x in scales))
+        a = np.zeros((3, 8))
+        for _ in range(5):
+            env.step(a)
+        heave = np.array(env.raw_state[:, 8])
+        order = np.argsort(scales)
+        self.assertTrue(np.all(np.diff(heave[order]) > 0), (scales, heave))
+        for i in range(3):
+            self.assertEqual(heave[i] > 0, scales[i] > 1.0)
+            w = fathom.World(THRUST, seed=int(info["seed"][i]),
+                             overrides=fathom.overrides_list(info["randomized"][i]))
+            for _ in range(5):
+                w.set_thrust("rov", a[i])
+                w.step(round(env.control_dt / w.dt))
+            self.assertEqual(env.save_state(i), w.save_state())
 
     def test_every_task_steps(self):
         for name in fathom.tasks.TASKS:

@@ -2,12 +2,16 @@
 reset / clone / save-restore, the ideal controller (set_wrench / set_thrust),
 Python controllers, and logs (run by ctest: python_module)."""
 import os
+import sys
 import tempfile
 import unittest
 
 import numpy as np
 
 import fathom
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from stateful_controller import SurgePI  # noqa: E402
 
 ROOT = os.environ.get("FATHOM_SOURCE_DIR") or os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 DEFAULT = os.path.join(ROOT, "worlds", "default.world")
@@ -246,6 +250,56 @@ class PythonControllers(unittest.TestCase):
         self.assertIn("boom at t=0.011", text)
         self.assertIn("in compute", text)  # the Python frame that raised
         self.assertLess(w.time, 0.02)
+
+
+class PythonControllerState(unittest.TestCase):
+    """save_state carries each Python controller's attributes and the wrench it holds between updates."""
+
+    def test_restore_mid_period_into_a_fresh_world(self):
+        a = fathom.World(NOISY, seed=3, controllers=[SurgePI()])
+        a.step(1234)  # 1.234 s: mid-way through a 10 Hz controller period
+        saved = a.save_state()
+        calls = a.controllers[0].calls
+        tail = trajectory(a, 900)
+        b = fathom.World(NOISY, seed=3, controllers=[SurgePI()])
+        b.restore_state(saved)
+        self.assertEqual(b.controllers[0].calls, calls)
+        self.assertTrue(same_bits(trajectory(b, 900), tail))
+        # Into itself, after it ran on.
+        a.restore_state(saved)
+        self.assertTrue(same_bits(trajectory(a, 900), tail))
+
+    def test_a_restore_that_lost_the_attributes_would_differ(self):
+        # The test above can fail: a fresh controller from the saved time on gives another trajectory.
+        a = fathom.World(NOISY, seed=3, controllers=[SurgePI()])
+        a.step(1234)
+        saved = a.save_state()
+        tail = trajectory(a, 900)
+        b = fathom.World(NOISY, seed=3)
+        b.restore_state(saved[16:16 + int.from_bytes(saved[8:16], "little")])  # the engine's bytes alone
+        b.add_controller(SurgePI())
+        self.assertFalse(same_bits(trajectory(b, 900), tail))
+
+    def test_mismatched_states_are_refused(self):
+        plain = fathom.World(NOISY, seed=3)
+        plain.step(10)
+        with_c = fathom.World(NOISY, seed=3, controllers=[SurgePI()])
+        with self.assertRaises(fathom.InputError) as cm:
+            with_c.restore_state(plain.save_state())
+        self.assertIn("no Python controller state", str(cm.exception))
+        two = fathom.World(NOISY, seed=3, controllers=[SurgePI()])
+        two.add_controller(SurgeP(), dofs="v")
+        with self.assertRaises(fathom.InputError) as cm:
+            with_c.restore_state(two.save_state())
+        self.assertIn("saved with 2 Python controller(s), this world has 1", str(cm.exception))
+
+    def test_unpicklable_attribute_is_a_clear_error(self):
+        c = SurgePI()
+        c.handle = lambda x: x
+        w = fathom.World(NOISY, controllers=[c])
+        with self.assertRaises(fathom.InputError) as cm:
+            w.save_state()
+        self.assertIn("cannot be pickled", str(cm.exception))
 
 
 class DepthPd(fathom.Controller):

@@ -65,11 +65,13 @@
 #include <iomanip>
 #include <iostream>
 #include <map>
+#include <memory>
 #include <sstream>
 #include <tuple>
 #include <string>
 #include <vector>
 
+#include "sim/error.h"
 #include "support/log_table.h"
 #include "support/reference_6dof.h"
 #include "support/world_fixture.h"
@@ -107,6 +109,55 @@ ref::BodyWrench Sine(const Vec6& amplitude, double frequency, double phase, cons
   return b;
 }
 
+// Eight thrusters driven in RPM, a new command every kPeriod (the Python
+// benchmark's 10 Hz actions), with first-order rotors tau dn/dt = n_c - n and
+// the thrust curve F = k_f n^2 (n >= 0), k_r n^2 (n < 0): the BlueROV2 Heavy's
+// T200 numbers, given to fathom as the thrusters plugin's parameters. The
+// reference's force is the exact rotor solution on each command period,
+// n(t) = n_c + (n(t_k) - n_c) exp(-(t - t_k)/tau), through T: sum_i F(n_i) [d_i; r_i x d_i]
+// with the thruster joints read from the URDF by the reference itself.
+struct ThrusterDrive {
+  static constexpr int kCount = 8;
+  static constexpr double kPeriod = 0.1, kTau = 0.2, kForward = 2.8126e-6, kReverse = -2.4304e-6;
+  std::vector<ref::ThrusterJoint> joints;
+  std::vector<std::array<double, kCount>> n_at;  // rotor speeds at t_k = k kPeriod
+
+  // The command of thruster i in period k (RPM): smooth in k, one sign per
+  // thruster (no zero crossing, where F is only C1), below max_rpm (3200).
+  static double Command(int i, long k) {
+    const double sign = (i % 3 == 0) ? -1.0 : 1.0;
+    return sign * (1200.0 + 900.0 * std::sin(0.7 * static_cast<double>(k) + 1.3 * i));
+  }
+  static long Period(double t) { return static_cast<long>(std::floor(t / kPeriod + 1e-9)); }
+
+  ThrusterDrive(const std::string& urdf, double duration) {
+    for (int i = 0; i < kCount; ++i)
+      joints.push_back(ref::ReadThrusterJoint(urdf, "thruster" + std::to_string(i + 1) + "_joint"));
+    std::array<double, kCount> n{};
+    const long periods = Period(duration) + 1;
+    for (long k = 0; k <= periods; ++k) {
+      n_at.push_back(n);
+      for (int i = 0; i < kCount; ++i) {
+        const double c = Command(i, k);
+        n[i] = c + (n[i] - c) * std::exp(-kPeriod / kTau);
+      }
+    }
+  }
+  Vec6 Wrench(double t) const {
+    const long k = Period(t);
+    const double s = t - static_cast<double>(k) * kPeriod;
+    Vec6 w = Vec6::Zero();
+    for (int i = 0; i < kCount; ++i) {
+      const double c = Command(i, k);
+      const double n = c + (n_at[static_cast<size_t>(k)][i] - c) * std::exp(-s / kTau);
+      const double f = (n >= 0 ? kForward : kReverse) * n * n;
+      w.head<3>() += f * joints[i].direction;
+      w.tail<3>() += f * joints[i].position.cross(joints[i].direction);
+    }
+    return w;
+  }
+};
+
 struct Case {
   std::string name;
   std::string urdf;
@@ -114,6 +165,7 @@ struct Case {
   double duration = 10.0;
   ref::Options options;
   bool log_every_step = false;  // fathom's log at every step (else every kSamplePeriod)
+  std::shared_ptr<const ThrusterDrive> thrusters;  // the vehicle's thrusters plugin, driven in RPM
 };
 
 std::string BlueRov() { return testing::ModelPath("bluerov2_heavy"); }
@@ -157,6 +209,21 @@ Case CurrentCase() {
   return c;
 }
 
+Case ThrustersCase() {
+  Case c;
+  c.name = "thrusters";
+  c.urdf = BlueRov();
+  c.xyz = Vec3(0, 0, 20);
+  c.rpy = Vec3(0.05, -0.03, 0.2);
+  c.duration = 10;
+  auto drive = std::make_shared<const ThrusterDrive>(c.urdf, c.duration);
+  ref::BodyWrench f;
+  f.fn = [drive](double t) { return drive->Wrench(t); };
+  c.options.forcing = {f};
+  c.thrusters = drive;
+  return c;
+}
+
 Case TumblingCase() {
   Case c;
   c.name = "tumbling";
@@ -179,7 +246,7 @@ Case Smooth(Case c) {
   return c;
 }
 
-std::vector<Case> TrajectoryCases() { return {BlueRov2Case(), CoupledCase(), CurrentCase()}; }
+std::vector<Case> TrajectoryCases() { return {BlueRov2Case(), CoupledCase(), CurrentCase(), ThrustersCase()}; }
 std::vector<Case> SmoothCases() {
   std::vector<Case> out;
   for (const Case& c : TrajectoryCases()) out.push_back(Smooth(c));
@@ -219,6 +286,10 @@ std::string WorldXml(const Case& c, double step, double log_rate, const std::str
     w << "/>\n";
   }
   if (o.restoring) w << "<plugin file=\"restoring\"/>\n";
+  if (c.thrusters)
+    w << "<plugin file=\"thrusters\" command=\"rpm\" dynamics=\"first_order\" time_constant=\""
+      << Num(ThrusterDrive::kTau) << "\" forward_coefficient=\"" << Num(ThrusterDrive::kForward)
+      << "\" reverse_coefficient=\"" << Num(ThrusterDrive::kReverse) << "\" max_rpm=\"3200\"/>\n";
   w << "</vehicle>\n";
   if (o.current_ned != Vec3::Zero()) w << "<plugin file=\"current\" velocity=\"" << Nums(o.current_ned) << "\"/>\n";
   for (const ref::BodyWrench& f : o.forcing) {
@@ -369,7 +440,14 @@ FathomRun RunFathomUncached(const Case& c, double step, Method m) {
   const std::string dir = testing::TempDir("fathom_integrator");
   b.sim->OpenLogs(dir);
   const auto t0 = std::chrono::steady_clock::now();
+  double cmd[ThrusterDrive::kCount];
   for (long k = 0;; ++k) {
+    if (c.thrusters) {
+      const long period = ThrusterDrive::Period(b.sim->time());
+      for (int i = 0; i < ThrusterDrive::kCount; ++i) cmd[i] = ThrusterDrive::Command(i, period);
+      if (!b.sim->SetExternalThrust(0, cmd, ThrusterDrive::kCount))
+        throw std::logic_error("the vehicle has no 8 thruster commands");
+    }
     const bool more = b.sim->Step();
     if (k % every == 0) {
       Row r;
@@ -552,6 +630,17 @@ TEST(Integrator, Rk4Within0p1PercentAt10ms) {
   }
 }
 
+TEST(Integrator, ThrustersWithin0p1PercentAtThePythonBenchmarkStep) {
+  // The Python module's throughput is quoted at the step of its benchmark
+  // world (docs/python.md, "Speed"): that step must keep a vehicle with
+  // thruster dynamics within the target.
+  const double step = LoadWorldFile(testing::SourceDir() + "/worlds/python/rov_thrusters.world").step;
+  ASSERT_GE(step, 0.01);
+  const double e = Error(ThrustersCase(), step, Method::kRk4);
+  std::cout << "thrusters: RK4 at the benchmark's " << step * 1e3 << " ms " << Sci(e) << "\n";
+  EXPECT_LE(e, kTarget);
+}
+
 TEST(Integrator, Rk4ConvergesAtOrderFour) {
   for (const Case& c : SmoothCases()) {
     std::vector<double> e;
@@ -569,6 +658,42 @@ TEST(Integrator, Rk4ConservesTumblingEnergy) {
   ASSERT_EQ(r.energy.size(), 6001u);
   std::cout << "tumbling: RK4 energy drift over 60 s at 10 ms " << Sci(Drift(r.energy)) << "\n";
   EXPECT_LT(Drift(r.energy), kDrift);
+}
+
+TEST(Integrator, MassScaleScalesMassAndInertia) {
+  // <vehicle mass_scale="s">: a free body (no hydrodynamics, no restoring) at
+  // rest under a constant body force X, or a constant moment N, accelerates
+  // exactly as u(t) = X t / (s m), r(t) = N t / (s I_zz), with m and I_zz the
+  // URDF's (read by the reference; the BlueROV2 Heavy's CoG is its origin).
+  const ref::UrdfVehicle u = ref::ReadUrdf(BlueRov());
+  const double m = u.mass, Izz = u.inertia_com_flu(2, 2);
+  for (double scale : {1.0, 1.7}) {
+    for (int dof : {0, 5}) {
+      const double F = dof == 0 ? 12.0 : 0.8;
+      std::ostringstream w;
+      w << "<world name=\"mass_scale\"><physics step=\"0.01\" duration=\"2\"/><log rate=\"100\"/>"
+        << "<vehicle name=\"v\" model=\"" << BlueRov() << "\" mass_scale=\"" << Num(scale) << "\">"
+        << "<pose xyz=\"0 0 5\"/></vehicle>"
+        << "<disturbance vehicle=\"v\" frame=\"body\" wrench=\"" << (dof == 0 ? Num(F) : "0") << " 0 0 0 0 "
+        << (dof == 5 ? Num(F) : "0") << "\"/></world>";
+      testing::Built b = testing::BuildWorld(w.str());
+      double worst = 0;
+      int steps = 0;
+      while (b.sim->Step()) {
+        const double t = b.sim->time() - 0.01;  // state(0) is the state at the start of the step just taken
+        const double expected = dof == 0 ? F * t / (scale * m) : F * t / (scale * Izz);
+        const double got = b.sim->state(0)[dof == 0 ? 6 : 11];
+        worst = std::max(worst, std::abs(got - expected));
+        ++steps;
+      }
+      const double final = dof == 0 ? F * 2.0 / (scale * m) : F * 2.0 / (scale * Izz);
+      EXPECT_EQ(steps, 200);
+      EXPECT_LT(worst, 1e-12 * final) << "scale " << scale << ", dof " << dof;
+    }
+  }
+  EXPECT_THROW(testing::BuildWorld("<world name=\"bad\"><physics step=\"0.01\" duration=\"1\"/><vehicle name=\"v\" model=\"" +
+                                   BlueRov() + "\" mass_scale=\"0\"/></world>"),
+               InputError);
 }
 
 TEST(Integrator, StateAfterStepIsTheLoggedState) {

@@ -297,8 +297,35 @@ struct BodyWrench {
   Vec6 amplitude = Vec6::Zero();
   Vec6 offset = Vec6::Zero();
   double frequency = 0.0, phase = 0.0;
-  Vec6 At(double t) const { return sine ? Vec6(offset + std::sin(2.0 * M_PI * frequency * t + phase) * amplitude) : wrench; }
+  std::function<Vec6(double)> fn;  // any other wrench of time (replaces the above)
+  Vec6 At(double t) const {
+    if (fn) return fn(t);
+    return sine ? Vec6(offset + std::sin(2.0 * M_PI * frequency * t + phase) * amplitude) : wrench;
+  }
 };
+
+// A thruster of the URDF: the origin of its joint (position) and its <axis>
+// (the direction of a positive thrust's force), both body FRD. The joint's
+// origin must have no rotation (rpy 0 0 0), as the models here have.
+struct ThrusterJoint {
+  Vec3 position = Vec3::Zero(), direction = Vec3::Zero();
+};
+inline ThrusterJoint ReadThrusterJoint(const std::string& urdf, const std::string& joint) {
+  tinyxml2::XMLDocument doc;
+  if (doc.LoadFile(urdf.c_str()) != tinyxml2::XML_SUCCESS) throw std::runtime_error(urdf + ": cannot read");
+  const Vec3 S(1, -1, -1);  // FLU -> FRD
+  for (const tinyxml2::XMLElement* j = doc.RootElement()->FirstChildElement("joint"); j;
+       j = j->NextSiblingElement("joint")) {
+    if (joint != (j->Attribute("name") ? j->Attribute("name") : "")) continue;
+    const tinyxml2::XMLElement* o = j->FirstChildElement("origin");
+    if (detail::Vector3Attr(urdf, o, "rpy") != Vec3::Zero()) detail::Fail(urdf, o, "a rotated thruster joint");
+    ThrusterJoint t;
+    t.position = S.cwiseProduct(detail::Vector3Attr(urdf, o, "xyz"));
+    t.direction = S.cwiseProduct(detail::Vector3Attr(urdf, j->FirstChildElement("axis"), "xyz")).normalized();
+    return t;
+  }
+  throw std::runtime_error(urdf + ": no joint " + joint);
+}
 
 // Which terms the vehicle has, as a world file would say: the hydrodynamics and
 // restoring plugins and their parameters, a constant current, disturbances.

@@ -41,8 +41,11 @@
 //                            advanced with the exact solution for a held n_c
 //                            (tanh / coth / tan branches), again free of
 //                            discretisation error.
-//             The force acting during [t, t + dt] is the one at n(t): the rotor
-//             state is sampled at the start of the step, then advanced.
+//             Stepped alone (Step), the force acting during [t, t + dt] is the
+//             one at n(t): the rotor state is sampled at the start of the step,
+//             then advanced. A 4th-order integrator also asks for the force at
+//             its stages inside the step (WrenchAt): there the rotors follow the
+//             exact solution above from n(t), so the force is that of n(t + s).
 //   thrust    f_i = F(n):
 //               quadratic   F = forward_coefficient n^2   (n >= 0)
 //                           F = reverse_coefficient n^2   (n < 0; the coefficient
@@ -232,21 +235,24 @@ class TransportDelay {
   void State(S& s) {
     s(samples_);
   }
-  // `tol` absorbs rounding of the sample times (a small fraction of a step).
-  std::vector<double> Apply(double t, const double* value, double tol) {
-    std::vector<double> v(value, value + size_);
-    if (delay_ <= 0.0) return v;
-    samples_.emplace_back(t, std::move(v));
+  // The `size` values acting at t (valid until the next call). `tol` absorbs
+  // rounding of the sample times (a small fraction of a step). Without a
+  // delay it is `value` itself: no copy, no allocation.
+  const double* Apply(double t, const double* value, double tol) {
+    if (delay_ <= 0.0) return value;
+    samples_.emplace_back(t, std::vector<double>(value, value + size_));
     const double when = t - delay_ + tol;
     // Drop samples superseded by a later one that is already due.
     while (samples_.size() > 1 && samples_[1].first <= when) samples_.pop_front();
-    if (samples_.front().first <= when) return samples_.front().second;
-    return std::vector<double>(static_cast<size_t>(size_), 0.0);
+    if (samples_.front().first <= when) return samples_.front().second.data();
+    zeros_.assign(static_cast<size_t>(size_), 0.0);
+    return zeros_.data();
   }
 
  private:
   double delay_ = 0.0;
   int size_ = 0;
+  std::vector<double> zeros_;  // before the first sample is due
   std::deque<std::pair<double, std::vector<double>>> samples_;
 };
 
@@ -331,11 +337,13 @@ class ThrusterBank {
     const size_t n = thrusters_.size();
     state_.assign(n, 0.0);
     rpm_.assign(n, 0.0);
+    set_point_.assign(n, 0.0);
     thrust_ = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(n));
     delay_.Reset();
   }
-  // Running state: the rotor speeds n(t + dt) and the delayed commands. rpm()
-  // and thrust() are rewritten by every Step before they are read.
+  // Running state: the rotor speeds n(t + dt) and the delayed commands. rpm(),
+  // thrust() and the set-points are rewritten by every Step before they are
+  // read (WrenchAt reads them within the step).
   template <class S>
   void State(S& s) {
     s(state_, delay_);
@@ -348,16 +356,33 @@ class ThrusterBank {
       if (!std::isfinite(cmd[i]))
         throw std::domain_error("thruster_cmd[" + std::to_string(i) + "] (thruster " + std::to_string(i + 1) +
                                 ") is not a finite number");
-    const std::vector<double> c = delay_.Apply(t, cmd, 1e-6 * dt);
+    const double* c = delay_.Apply(t, cmd, 1e-6 * dt);
     for (size_t i = 0; i < thrusters_.size(); ++i) {
       const Thruster& th = thrusters_[i];
       const double s = th.SetPoint(command_, c[i]);
       if (th.dynamics == Dynamics::kZeroOrder) state_[i] = s;
       rpm_[i] = state_[i];  // n(t) acts during [t, t + dt]
+      set_point_[i] = s;
       thrust_[static_cast<Eigen::Index>(i)] = th.curve.Thrust(rpm_[i]);
       state_[i] = th.Advance(state_[i], s, dt);  // n(t + dt)
     }
     return BodyWrench(T_, thrust_);
+  }
+
+  // The body wrench at time t0 + elapsed inside the step the last Step began at
+  // t0, 0 <= elapsed <= dt: the rotors follow their exact solution for the
+  // held set-points from n(t0), n(t0 + elapsed) = Advance(n(t0), n_c, elapsed),
+  // so a 4th-order integrator that evaluates the force at its stages sees the
+  // rotor dynamics instead of n(t0) held over the step. Changes nothing and
+  // allocates nothing (safe in a const stage evaluation).
+  Vector6d WrenchAt(double elapsed) const {
+    Vector6d w = Vector6d::Zero();
+    for (size_t i = 0; i < thrusters_.size(); ++i) {
+      const Thruster& th = thrusters_[i];
+      const double n = th.dynamics == Dynamics::kZeroOrder ? rpm_[i] : th.Advance(rpm_[i], set_point_[i], elapsed);
+      w += th.curve.Thrust(n) * T_.col(static_cast<Eigen::Index>(i));
+    }
+    return w;
   }
 
   const std::vector<double>& rpm() const { return rpm_; }
@@ -378,7 +403,7 @@ class ThrusterBank {
   Command command_ = Command::kRpm;
   TransportDelay delay_;
   ConfigurationMatrix T_;
-  std::vector<double> state_, rpm_;
+  std::vector<double> state_, rpm_, set_point_;
   Eigen::VectorXd thrust_;
 };
 
