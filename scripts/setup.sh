@@ -21,6 +21,7 @@ packages=(
   libceres-dev                          # fathom identify (system identification)
   libgsl-dev                            # tests: an independent reference ODE integrator (rk8pd)
   pybind11-dev python3-dev python3-numpy python3-pytest   # the Python module `fathom` (docs/python.md)
+  python3-pandas                        # fathom.read_log(..) as a DataFrame (tested)
 )
 
 missing=()
