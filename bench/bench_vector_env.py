@@ -86,10 +86,10 @@ def python_share(n, step, iters, task=None):
 
 def world_with(n_vehicles, plugins, step, path):
     rows = ['<?xml version="1.0"?>', '<world name="bench" seed="1">',
-            '  <physics step="%r" duration="3600"/>' % step]
+            '  <physics step="%r" duration="100000"/>' % step, '  <log rate="10"/>']
     for i in range(n_vehicles):
         rows.append('  <vehicle name="rov%d" model="%s">' % (i, URDF))
-        rows.append('    <pose xyz="%g %g 2" rpy="0 0 0"/>' % (3.0 * (i % 10), 3.0 * (i // 10)))
+        rows.append('    <pose xyz="%g %g 20" rpy="0 0 0"/>' % (3.0 * (i % 10), 3.0 * (i // 10)))
         rows += ["    " + p for p in plugins]
         rows.append("  </vehicle>")
     rows.append("</world>")
@@ -102,7 +102,7 @@ def world_step_cost(path, n_vehicles, seconds):
     w = fathom.World(path)
     for i in range(n_vehicles):
         if "thrusters" in open(path).read():
-            w.set_thrust(i, np.full(8, 5.0))
+            w.set_thrust(i, np.array([5.0, 5.0, 5.0, 5.0, 0, 0, 0, 0]))  # rotors turning, no net force: the vehicles stay apart and submerged
     w.step(100)
     k, t0 = 0, time.perf_counter()
     while time.perf_counter() - t0 < seconds:

@@ -678,8 +678,11 @@ void Simulation::CheckOutputs(const PluginInstance& p, double t, const char* whe
         fail(std::string("its wrench ") + marine::kWrenchNames[k], p.wrench_out()[k]);
     return;
   }
-  for (const auto& v : vehicles_) {
-    if (p.plugin().vehicle >= 0 && v->entry != &model_->vehicles()[static_cast<size_t>(p.plugin().vehicle)]) continue;
+  // A vehicle plugin writes only its vehicle's signals; a world plugin may write any.
+  const size_t first = p.plugin().vehicle >= 0 ? static_cast<size_t>(p.plugin().vehicle) : 0;
+  const size_t last = p.plugin().vehicle >= 0 ? first + 1 : vehicles_.size();
+  for (size_t i = first; i < last; ++i) {
+    const auto& v = vehicles_[i];
     switch (kind) {
       case FATHOM_KIND_SENSOR: check(*v, v->state_meas, FATHOM_STATE_SIZE, "state_meas", kStateNames.data()); break;
       case FATHOM_KIND_GUIDANCE:
