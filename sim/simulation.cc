@@ -666,6 +666,11 @@ void Simulation::CheckOutputs(const PluginInstance& p, double t, const char* whe
                              " to " + where + when + buf + " (every plugin output must be finite)");
   };
   const auto check = [&](const VehicleRun& v, const double* x, int n, const char* signal, const char* const* names) {
+    // x * 0 is 0 for a finite x and NaN otherwise: one sum tells whether all
+    // are finite (the common case, without a branch per value).
+    double any = 0.0;
+    for (int i = 0; i < n; ++i) any += x[i] * 0.0;
+    if (any == 0.0) return;
     for (int i = 0; i < n; ++i)
       if (!std::isfinite(x[i]))
         fail(std::string(signal) + " " + (names ? names[i] : std::to_string(i)) + " of vehicle '" + v.name() + "'",

@@ -377,9 +377,21 @@ class ThrusterBank {
   // allocates nothing (safe in a const stage evaluation).
   Vector6d WrenchAt(double elapsed) const {
     Vector6d w = Vector6d::Zero();
+    // First-order rotors with one time constant (the usual bank) share one
+    // exp(-elapsed / tau).
+    double tau = 0.0, decay = 0.0;
     for (size_t i = 0; i < thrusters_.size(); ++i) {
       const Thruster& th = thrusters_[i];
-      const double n = th.dynamics == Dynamics::kZeroOrder ? rpm_[i] : th.Advance(rpm_[i], set_point_[i], elapsed);
+      double n = rpm_[i];
+      if (th.dynamics == Dynamics::kFirstOrder) {
+        if (th.time_constant != tau) {
+          tau = th.time_constant;
+          decay = std::exp(-elapsed / tau);
+        }
+        n = set_point_[i] + (rpm_[i] - set_point_[i]) * decay;  // FirstOrderStep
+      } else if (th.dynamics == Dynamics::kYoerger) {
+        n = th.Advance(rpm_[i], set_point_[i], elapsed);
+      }
       w += th.curve.Thrust(n) * T_.col(static_cast<Eigen::Index>(i));
     }
     return w;
