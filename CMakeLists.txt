@@ -94,6 +94,7 @@ add_executable(fathom
   app/args.cc
   app/identify_command.cc
   app/main.cc
+  app/plot_command.cc
   app/plugins_command.cc
   app/render_command.cc
   app/run_command.cc

@@ -1,7 +1,8 @@
 // fathom render WORLD [--out DIR] [--fps 30] [--size 1280x720] [--camera chase|top|orbit|fixed|NAME]
-//                     [--from T] [--to T] [--video FILE.mp4] [every `fathom run` option]
+//                     [--from T] [--to T] [--video FILE.mp4 | --no-video] [every `fathom run` option]
 // Runs the world exactly as `fathom run` does (same logs, same summary.json)
-// and writes PNG frames of it, drawn in software through OSMesa.
+// and writes PNG frames of it, drawn in software through OSMesa, then an H.264
+// mp4 of them with ffmpeg when it is installed (DIR/<world>.mp4 by default).
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -38,7 +39,9 @@ std::vector<OptionSpec> RenderOptionSpecs() {
                               "the world's cameras, else chase)"},
       {"from", true, false, "first frame at this simulated time, s (default 0)"},
       {"to", true, false, "no frames from this simulated time on, s (default: the end of the run)"},
-      {"video", true, false, "also assemble the frames into this .mp4 with ffmpeg, if it is installed"},
+      {"video", true, false, "assemble the frames into this .mp4 with ffmpeg (default: DIR/<world>.mp4 when ffmpeg "
+                             "is installed)"},
+      {"no-video", false, false, "write only the PNG frames, no mp4"},
       {"samples", true, false, "anti-aliasing samples per pixel: 1 = off (default, fastest), 4 = smooth edges"},
       {"help", false, false, "this help"},
   };
@@ -72,22 +75,29 @@ std::string FindExecutable(const std::string& name) {
   return "";
 }
 
-// ffmpeg -framerate FPS -i DIR/frame_%05d.png ... FILE; returns ffmpeg's exit status.
+// ffmpeg -framerate FPS -i DIR/frame_%05d.png ... FILE; returns ffmpeg's exit
+// status. ffmpeg writes FILE.part, renamed to FILE only when it succeeded, so
+// a failed or interrupted encode never leaves a truncated FILE (nor replaces
+// an older one); the .part file is fathom's own and is removed on failure.
 int AssembleVideo(const std::string& ffmpeg, const std::string& frames_dir, double fps, const std::string& file) {
   char rate[32];
   std::snprintf(rate, sizeof rate, "%.6g", fps);
+  const std::string part = file + ".part";
   const std::vector<std::string> args = {ffmpeg, "-y", "-loglevel", "error", "-framerate", rate, "-start_number", "0",
                                          "-i", (fs::path(frames_dir) / "frame_%05d.png").string(),
                                          "-c:v", "libx264", "-pix_fmt", "yuv420p", "-crf", "20",
-                                         "-movflags", "+faststart", file};
+                                         "-movflags", "+faststart", "-f", "mp4", part};
   std::vector<char*> argv;
   for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
   argv.push_back(nullptr);
   pid_t pid = 0;
   if (posix_spawn(&pid, ffmpeg.c_str(), nullptr, nullptr, argv.data(), environ) != 0) return -1;
   int status = 0;
-  if (waitpid(pid, &status, 0) < 0) return -1;
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  const int rc = waitpid(pid, &status, 0) < 0 ? -1 : WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  std::error_code ec;
+  if (rc == 0) fs::rename(part, file, ec);
+  if (rc != 0 || ec) fs::remove(part, ec);
+  return rc == 0 && ec ? -1 : rc;
 }
 
 }  // namespace
@@ -122,12 +132,17 @@ int RenderCommand(const std::vector<std::string>& argv) {
     throw InputError("option --from: " + a.Get("from") + " s leaves no time to render (the run ends at " +
                      std::to_string(ro.to >= 0 ? ro.to : setup.spec.duration) + " s)");
   ro.cameras = render::ResolveCameras(setup.spec, a.Get("camera"));
-  const std::string video = a.Get("video");
+  // The video: --video FILE, else DIR/<world>.mp4 when ffmpeg is installed;
+  // none with --no-video.
+  const bool asked = a.Has("video");
+  if (asked && a.Has("no-video")) throw InputError("options --video and --no-video exclude each other");
+  const std::string video = asked ? a.Get("video") : (setup.dir / (setup.spec.name + ".mp4")).string();
+  const bool want_video = !a.Has("no-video");
   std::string ffmpeg;
-  if (a.Has("video")) {
+  if (want_video) {
     if (video.empty()) throw InputError("option --video: expected a file name, e.g. mission.mp4");
     ffmpeg = FindExecutable("ffmpeg");
-    if (ffmpeg.empty())
+    if (ffmpeg.empty() && asked)
       std::cerr << "fathom: warning: --video " << video
                 << ": ffmpeg is not installed (Debian: apt-get install ffmpeg), so only the PNG frames will be "
                    "written\n";
@@ -154,10 +169,11 @@ int RenderCommand(const std::vector<std::string>& argv) {
                  1e3 * st.readback_s / n, 1e3 * st.encode_s / n, 1e3 * (st.blocked_s + st.flush_s) / n,
                  1e3 * other / n, (setup.dir / "frames").string().c_str());
   }
-  if (a.Has("video")) {
+  if (want_video && (code == kExitOk || asked)) {
     if (ffmpeg.empty()) {
-      std::cerr << "fathom: no video: ffmpeg is not installed (Debian: apt-get install ffmpeg); the frames are in "
-                << (setup.dir / "frames").string() << "\n";
+      if (asked || !setup.quiet)
+        std::cerr << "fathom: no video: ffmpeg is not installed (Debian: apt-get install ffmpeg); the frames are in "
+                  << (setup.dir / "frames").string() << "\n";
     } else {
       const auto& cams = renderer.cameras();
       for (size_t c = 0; c < cams.size(); ++c) {

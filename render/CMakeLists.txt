@@ -14,6 +14,7 @@ add_library(fathom_render STATIC
   mission_renderer.cc
   plot.cc
   png_io.cc
+  run_plots.cc
   scene.cc
   text_overlay.cc
   vehicle_mesh.cc)

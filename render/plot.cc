@@ -312,6 +312,15 @@ void DrawPanel(Canvas& c, const Font& font, const PlotPanel& panel, int top, int
       if (std::isfinite(s.x[i]) && std::isfinite(s.y[i])) xr.Add(s.x[i]), yr.Add(s.y[i]);
   for (double v : panel.vlines) xr.Add(v);
   xr.Finish(), yr.Finish();
+  if (panel.equal_aspect && bx1 > bx0 && by1 > by0) {
+    // Units per pixel of the wider-spread axis on both: the other axis grows about its centre.
+    const double k = std::max((xr.hi - xr.lo) / (bx1 - bx0), (yr.hi - yr.lo) / (by1 - by0));
+    const auto widen = [](Range& r, double span) {
+      const double c = 0.5 * (r.lo + r.hi);
+      r.lo = c - 0.5 * span, r.hi = c + 0.5 * span;
+    };
+    widen(xr, k * (bx1 - bx0)), widen(yr, k * (by1 - by0));
+  }
   // Clamped so that degenerate spans cannot overflow the rasterizer's integers.
   auto px = [&](double v) { return std::clamp(bx0 + (v - xr.lo) / (xr.hi - xr.lo) * (bx1 - bx0), -1e6, 1e6); };
   auto py = [&](double v) { return std::clamp(by1 - (v - yr.lo) / (yr.hi - yr.lo) * (by1 - by0), -1e6, 1e6); };

@@ -13,7 +13,9 @@
 // (pixel (c, r) covers [c, c+1) x [r, r+1)). Each axis is scaled linearly to
 // the panel's finite data (vlines included in x), widened by kPlotRangeMargin
 // of the span on both sides; a constant series gets a span of 20 % of its
-// value (2 if the value is 0), a panel without data [0, 1] on both axes.
+// value (2 if the value is 0), a panel without data [0, 1] on both axes. A
+// panel with equal_aspect (a map, e.g. a top view) then widens the axis with
+// fewer pixels per unit about its centre so that one unit is as long on both.
 // Ticks are at 1-2-5 x 10^k steps with labels, a light grid, axis labels and
 // a legend box at the top-right of the axes box listing the series with a
 // non-empty label (and vline_label) in their colour and line style.
@@ -58,6 +60,7 @@ struct PlotPanel {
   std::vector<PlotSeries> series;  // drawn in order, the last on top
   std::vector<double> vlines;      // vertical marker lines at these x (e.g. start of held-out data), grey dashed
   std::string vline_label;         // legend text for the markers, "" = none
+  bool equal_aspect = false;       // same scale on x and y (see above)
 };
 
 struct PlotFigure {

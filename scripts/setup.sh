@@ -21,6 +21,8 @@ packages=(
   libceres-dev                          # fathom identify (system identification)
   libgsl-dev                            # tests: an independent reference ODE integrator (rk8pd)
   pybind11-dev python3-dev python3-numpy python3-pytest   # the Python module `fathom` (docs/python.md)
+  ffmpeg                                # fathom render's mp4 (and ffprobe for its test)
+  strace                                # tests: the installed fathom opens nothing in the source or build tree
 )
 
 missing=()

@@ -20,7 +20,8 @@
 //   "gamma"     1    the path parameter, m of arc length (aguiar, romulo: the
 //                    virtual target; los: the vehicle's along-track progress)
 // Log columns: cte, gamma, along_track (m, the vehicle's nearest point),
-// section (index of the current section for cte, 0-based), and the plugin's
+// section (index of the current section for cte, 0-based), path_ref_x,
+// path_ref_y ("path_ref" x y: the trace of the path followed), and the plugin's
 // own (docs/controllers/guidance.md).
 // Metrics (Finish): those of mission_metrics.h and section_switches (switches
 // of the vehicle's section tracker).
@@ -67,6 +68,8 @@ class GuidanceIo {
     host.LogColumn("gamma", &log_gamma_);
     host.LogColumn("along_track", &log_along_);
     host.LogColumn("section", &log_section_);
+    host.LogColumn("path_ref_x", &path_ref_[0]);  // the path's reference point, for `fathom plot`'s top view
+    host.LogColumn("path_ref_y", &path_ref_[1]);
   }
 
   void Reset() {

@@ -116,6 +116,57 @@ TEST(RenderCli, VideoWithFfmpegAssemblesTheFrames) {
   EXPECT_NE(r.err.find("video -> " + out + "/mission.mp4"), std::string::npos) << r.err;
 }
 
+// The real ffmpeg (scripts/setup.sh installs it): with no --video option the
+// run directory gets <world>.mp4, H.264, one video frame per PNG frame
+// (duration x fps), the frame size, and a duration of frames / fps.
+TEST(RenderCli, RealFfmpegWritesWorldMp4BesideTheFrames) {
+  const std::string out = testing::TempDir("render_cli_mp4") + "/run";
+  const Result r = Fathom("render " + kWorld + " --out " + out + " --duration 2 --fps 12 --size 320x180");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string mp4 = out + "/default.mp4";
+  ASSERT_TRUE(fs::exists(mp4)) << r.err;
+  EXPECT_FALSE(fs::exists(mp4 + ".part"));
+  EXPECT_NE(r.err.find("video -> " + mp4), std::string::npos) << r.err;
+  EXPECT_EQ(CountFrames(out + "/frames"), 24u);
+  const std::string probe_out = testing::TempDir("render_cli_mp4") + "/probe";
+  const std::string cmd = "ffprobe -v error -select_streams v:0 -count_frames -show_entries "
+                          "stream=codec_name,width,height,nb_read_frames,avg_frame_rate:format=duration "
+                          "-of default=noprint_wrappers=1 " + mp4 + " >" + probe_out;
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << "ffprobe failed on " << mp4;
+  const std::string p = Slurp(probe_out);
+  EXPECT_NE(p.find("codec_name=h264\n"), std::string::npos) << p;
+  EXPECT_NE(p.find("width=320\n"), std::string::npos) << p;
+  EXPECT_NE(p.find("height=180\n"), std::string::npos) << p;
+  EXPECT_NE(p.find("avg_frame_rate=12/1\n"), std::string::npos) << p;
+  EXPECT_NE(p.find("nb_read_frames=24\n"), std::string::npos) << p;  // 2 s x 12 fps
+  const size_t d = p.find("duration=");
+  ASSERT_NE(d, std::string::npos) << p;
+  EXPECT_NEAR(std::stod(p.substr(d + 9)), 2.0, 1e-3) << p;
+  EXPECT_GT(fs::file_size(mp4), 1000u);
+}
+
+// Without ffmpeg on PATH the default video is skipped with a clear note,
+// exit 0, the frames kept; --no-video asks for none and says nothing.
+TEST(RenderCli, DefaultVideoWithoutFfmpegSaysSoAndNoVideoIsSilent) {
+  const std::string out = testing::TempDir("render_cli_mp4") + "/run";
+  Result r = Fathom("render " + kWorld + " --out " + out + " --duration 0.5 --fps 4 --size 64x48", "PATH=/nonexistent");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("fathom: no video: ffmpeg is not installed (Debian: apt-get install ffmpeg); the frames are in " +
+                       out + "/frames"),
+            std::string::npos)
+      << r.err;
+  EXPECT_EQ(r.err.find("warning"), std::string::npos) << r.err;
+  EXPECT_EQ(CountFrames(out + "/frames"), 2u);
+  EXPECT_FALSE(fs::exists(out + "/default.mp4"));
+  r = Fathom("render " + kWorld + " --out " + out + " --force --duration 0.5 --fps 4 --size 64x48 --no-video");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.err.find("video"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(out + "/default.mp4"));
+  r = Fathom("render " + kWorld + " --out " + out + "2 --no-video --video x.mp4");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("--video and --no-video exclude each other"), std::string::npos) << r.err;
+}
+
 TEST(RenderCli, MissingMeshIsExitCode2NamingTheFile) {
   const std::string dir = testing::TempDir("render_cli_mesh");
   std::ofstream(dir + "/v.urdf") << R"(<robot name="v"><link name="base_link">
@@ -152,7 +203,7 @@ TEST(RenderCli, HelpListsTheRunOptionsToo) {
   const Result r = Fathom("render --help");
   EXPECT_EQ(r.code, 0);
   for (const char* o : {"--out", "--duration", "--seed", "--set", "--quiet", "--force", "--fps", "--size", "--camera",
-                        "--from", "--to", "--video"})
+                        "--from", "--to", "--video", "--no-video"})
     EXPECT_NE(r.out.find(o), std::string::npos) << o;
 }
 
