@@ -80,6 +80,10 @@ add_test(NAME cli_end_to_end
 add_test(NAME identify_cli
   COMMAND ${CMAKE_COMMAND} -E env FATHOM=$<TARGET_FILE:fathom> SRC=${CMAKE_SOURCE_DIR}
           bash ${CMAKE_SOURCE_DIR}/tests/integration/identify_test.sh)
+# `fathom plot` end to end: the figures of a run, two runs overlaid, --columns, bad input.
+add_test(NAME plot_cli
+  COMMAND ${CMAKE_COMMAND} -E env FATHOM=$<TARGET_FILE:fathom> SRC=${CMAKE_SOURCE_DIR}
+          bash ${CMAKE_SOURCE_DIR}/tests/integration/plot_test.sh)
 # The SDK as a user sees it: install, build examples/depth_pd out of tree, load it.
 add_test(NAME example_plugin_out_of_tree
   COMMAND ${CMAKE_COMMAND} -E env FATHOM_BUILD=${CMAKE_BINARY_DIR} SRC=${CMAKE_SOURCE_DIR}

@@ -385,5 +385,47 @@ TEST(Plot, ReportSizedFigureIsFast) {
   EXPECT_LT(cpu, 0.5);
 }
 
+// equal_aspect: a circle of radius 1 drawn in a wide panel stays a circle
+// (as many red pixels across as down), and its centre lands at the centre of
+// the axes box; without it the same data fill the box and the circle is an
+// ellipse as wide as the box.
+TEST(Plot, EqualAspectKeepsCirclesRound) {
+  PlotSeries c;
+  for (int k = 0; k <= 360; ++k) {
+    c.x.push_back(3.0 + std::cos(k * M_PI / 180)), c.y.push_back(-2.0 + std::sin(k * M_PI / 180));
+  }
+  c.rgb = kRed;
+  c.width_px = 2;
+  PlotFigure f;
+  f.width = 900;
+  f.panel_height = 400;
+  PlotPanel p;
+  p.series = {c};
+  p.equal_aspect = true;
+  f.panels = {p};
+  const Image im = Write(f, "aspect.png");
+  const auto extent = [&](const Image& m, int* w, int* h, double* cx, double* cy) {
+    int x0 = m.w, x1 = -1, y0 = m.h, y1 = -1;
+    for (int y = 0; y < m.h; ++y)
+      for (int x = 0; x < m.w; ++x)
+        if (m.Red(x, y)) x0 = std::min(x0, x), x1 = std::max(x1, x), y0 = std::min(y0, y), y1 = std::max(y1, y);
+    *w = x1 - x0 + 1, *h = y1 - y0 + 1, *cx = 0.5 * (x0 + x1 + 1), *cy = 0.5 * (y0 + y1 + 1);
+  };
+  int w = 0, h = 0;
+  double cx = 0, cy = 0;
+  extent(im, &w, &h, &cx, &cy);
+  const double box_w = 900 - kPlotMarginLeft - kPlotMarginRight, box_h = 400 - kPlotMarginTop - kPlotMarginBottom;
+  // The y span (2 + 10 % margin) decides the scale: the circle is box_h / 2.2 px across both ways.
+  EXPECT_NEAR(h, 2 * box_h / 2.2 + 2, 3);
+  EXPECT_NEAR(w, h, 2);
+  EXPECT_NEAR(cx, kPlotMarginLeft + box_w / 2, 1.5);
+  EXPECT_NEAR(cy, kPlotMarginTop + box_h / 2, 1.5);
+  f.panels[0].equal_aspect = false;
+  const Image stretched = Write(f, "stretched.png");
+  extent(stretched, &w, &h, &cx, &cy);
+  EXPECT_NEAR(w, 2 * box_w / 2.2 + 2, 3);
+  EXPECT_GT(w, 2 * h);
+}
+
 }  // namespace
 }  // namespace fathom::render
