@@ -52,6 +52,7 @@ include(cmake/FathomLayers.cmake)
 add_library(fathom_sim STATIC
   sim/csv_log.cc
   sim/frames.cc
+  sim/install_paths.cc
   sim/model.cc
   sim/plugin_host.cc
   sim/plugin_loader.cc
@@ -64,9 +65,15 @@ fathom_layer(fathom_sim sim PUBLIC)  # "sim/..." for fathom_sim and what links i
 target_link_libraries(fathom_sim
   PUBLIC fathom_sdk Eigen3::Eigen PkgConfig::BULLET
   PRIVATE PkgConfig::URDFDOM PkgConfig::TINYXML2 assimp::assimp ${CMAKE_DL_LIBS})
+# Where this fathom's plugins and models are (sim/install_paths.h): the build
+# and source trees for a build-tree binary, its own prefix for an installed one.
 target_compile_definitions(fathom_sim PRIVATE
+  FATHOM_BUILD_DIR="${CMAKE_BINARY_DIR}"
   FATHOM_BUILD_PLUGIN_DIR="${FATHOM_PLUGIN_OUTPUT_DIR}"
-  FATHOM_INSTALL_PLUGIN_DIR="${CMAKE_INSTALL_PREFIX}/${FATHOM_INSTALL_PLUGIN_DIR}")
+  FATHOM_SOURCE_MODEL_DIR="${CMAKE_SOURCE_DIR}/models"
+  FATHOM_INSTALL_PREFIX="${CMAKE_INSTALL_PREFIX}"
+  FATHOM_INSTALL_PLUGIN_RELDIR="${FATHOM_INSTALL_PLUGIN_DIR}"
+  FATHOM_INSTALL_MODEL_RELDIR="${CMAKE_INSTALL_DATADIR}/fathom/models")
 target_compile_options(fathom_sim PRIVATE -Wall -Wextra)
 
 # --- Built-in plugins: built and loaded exactly like third-party ones.
@@ -111,6 +118,10 @@ include(CMakePackageConfigHelpers)
 install(TARGETS fathom RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(TARGETS ${FATHOM_PLUGINS} LIBRARY DESTINATION ${FATHOM_INSTALL_PLUGIN_DIR})
 install(DIRECTORY include/fathom DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+# The models and worlds, so that an installed fathom runs the README's worlds
+# (share/fathom/worlds/... finds ../models/... as in the source tree) and
+# resolves model="bluerov2_heavy" by name (sim/install_paths.h).
+install(DIRECTORY models worlds DESTINATION ${CMAKE_INSTALL_DATADIR}/fathom)
 install(TARGETS fathom_sdk EXPORT fathomTargets)
 install(EXPORT fathomTargets NAMESPACE fathom:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/fathom)
 configure_package_config_file(cmake/fathomConfig.cmake.in "${CMAKE_BINARY_DIR}/fathomConfig.cmake"

@@ -41,3 +41,12 @@ target_compile_definitions(bench_identify PRIVATE
   FATHOM_EXE="$<TARGET_FILE:fathom>")
 target_compile_options(bench_identify PRIVATE -Wall -Wextra)
 add_dependencies(bench_identify fathom ${FATHOM_PLUGINS})
+
+# The metrics plugin's memory over a 24-hour simulated mission with a step
+# response open all day: saved state and resident memory after 1 h, 6 h, 24 h.
+add_executable(bench_metrics_memory bench_metrics_memory.cc)
+target_link_libraries(bench_metrics_memory PRIVATE fathom_sim benchmark::benchmark)
+target_compile_definitions(bench_metrics_memory PRIVATE
+  FATHOM_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+  FATHOM_PLUGIN_DIR="${FATHOM_PLUGIN_OUTPUT_DIR}")
+add_dependencies(bench_metrics_memory references metrics)

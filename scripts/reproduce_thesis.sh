@@ -12,20 +12,15 @@ RUNS="${RUNS:-$ROOT/runs/thesis}"
 RESULTS="${RESULTS:-$ROOT/results/thesis}"
 JOBS="${JOBS:-$(nproc)}"
 
-# 1. python3 with matplotlib and numpy
-if ! "$PY" -c 'import matplotlib, numpy' 2>/dev/null; then
-  echo "reproduce_thesis: $PY lacks matplotlib/numpy; installing python3-matplotlib python3-numpy with apt-get" >&2
-  SUDO=""
-  if [ "$(id -u)" -ne 0 ]; then
-    if command -v sudo >/dev/null; then SUDO=sudo; else
-      echo "reproduce_thesis: error: not root and no sudo; install python3-matplotlib python3-numpy yourself" >&2; exit 1
-    fi
-  fi
-  if ! { $SUDO apt-get update && $SUDO apt-get install -y python3-matplotlib python3-numpy; }; then
-    echo "reproduce_thesis: error: apt-get install python3-matplotlib python3-numpy failed" >&2; exit 1
-  fi
-  "$PY" -c 'import matplotlib, numpy' || { echo "reproduce_thesis: error: matplotlib/numpy still not importable by $PY" >&2; exit 1; }
+# 1. python3 with numpy (scripts/setup.sh installs python3-numpy). The figures
+#    come from `fathom plot`; matplotlib is used for the report's extra
+#    comparison figures only when it is installed.
+if ! "$PY" -c 'import numpy' 2>/dev/null; then
+  echo "reproduce_thesis: error: $PY cannot import numpy: run scripts/setup.sh (or apt-get install python3-numpy)" >&2
+  exit 1
 fi
+"$PY" -c 'import matplotlib' 2>/dev/null ||
+  echo "reproduce_thesis: python3-matplotlib is not installed: the figures are fathom plot's (results/thesis/plots/)" >&2
 
 # 2. the fathom binary
 if [ -z "${FATHOM:-}" ]; then
@@ -60,7 +55,19 @@ ls "$ROOT"/worlds/thesis/*.world | xargs -P "$JOBS" -I{} sh -c '
 end=$(date +%s.%N)
 echo "reproduce_thesis: simulations took $(awk "BEGIN{printf \"%.1f\", $end - $start}") s wall with $JOBS jobs"
 
-# 4. table and figures
+# 4. figures: fathom plot, each experiment's runs overlaid (e7_star_u0p3_smc
+#    and e7_star_u0p3_pid -> plots/e7_star_u0p3/)
+for g in $(ls "$RUNS" | grep -v "\.log$" | sed -nE 's/^(e[0-9]+_.*)_(pid|smc|simple|improved|qp|static)(_[a-z0-9]+)?$/\1/p; /^e10_/p' | sort -u); do
+  runs=$(ls -d "$RUNS"/* | grep -E "/${g}(_(pid|smc|simple|improved|qp|static)(_[a-z0-9]+)?)?$" || true)
+  dirs=""
+  for r in $runs; do [ -f "$r/summary.json" ] && dirs="$dirs $r"; done
+  [ -n "$dirs" ] || continue
+  # shellcheck disable=SC2086
+  "$FATHOM" plot $dirs --out "$RESULTS/plots/$g" --quiet || { echo "FAILED  fathom plot $g" >&2; status=1; }
+done
+echo "reproduce_thesis: figures in $RESULTS/plots/"
+
+# 5. table (and matplotlib's comparison figures when it is installed)
 "$PY" "$ROOT/scripts/thesis_report.py" "$RUNS" "$RESULTS" "$RUNS/euler"
 echo "reproduce_thesis: $RESULTS/table.md"
 exit $status

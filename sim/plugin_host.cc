@@ -230,6 +230,40 @@ void PluginInstance::ErrorCb(void* ctx, const char* key, int32_t line, const cha
   Self(ctx)->AddError(key, line, message ? message : "error");
 }
 
+namespace {
+std::string ShortNumber(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", v);
+  return buf;
+}
+}  // namespace
+
+void PluginInstance::WarnUnownedOutput(double t) {
+  if (warned_unowned_ || plugin_.kind() != FATHOM_KIND_CONTROLLER) return;
+  static const char* const kDof[6] = {"u", "v", "z", "roll", "pitch", "yaw"};
+  static const char* const kWhat[6] = {"surge force X", "sway force Y", "heave force Z",
+                                       "roll moment K", "pitch moment M", "yaw moment N"};
+  std::string dropped, owned, words;
+  for (int k = 0; k < 6; ++k) {
+    if (plugin_.owned[k]) {
+      owned += std::string(owned.empty() ? "" : " ") + kDof[k];
+    } else if (wrench_out_[k] != 0.0 && std::isfinite(wrench_out_[k])) {
+      dropped += std::string(dropped.empty() ? "" : ", ") + kWhat[k] + " (" + kDof[k] + ") = " +
+                 ShortNumber(wrench_out_[k]);
+      words += std::string(" ") + kDof[k];
+    }
+  }
+  if (dropped.empty()) return;
+  warned_unowned_ = true;
+  if (!env_->EchoWarnings()) return;
+  char when[64];
+  std::snprintf(when, sizeof when, "at t=%.9g s", t);
+  std::cerr << "fathom: warning: " << model_.spec().path << ":" << plugin_.spec.line << ": " << Label()
+            << " computes " << dropped << " " << when << ", but it owns only dofs=\"" << owned
+            << "\", so this never reaches the vehicle. To apply it, give the controller those DOFs: dofs=\"" << owned
+            << words << "\" (each DOF has one controller; take them from another one if it owns them)\n";
+}
+
 void PluginInstance::WarnCb(void* ctx, const char* message) {
   PluginInstance* self = Self(ctx);
   if (self->env_->EchoWarnings())

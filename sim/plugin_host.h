@@ -74,6 +74,10 @@ class PluginInstance {
   int kind() const { return plugin_.kind(); }
   bool Due(uint64_t step) const { return step % plugin_.period == 0; }
   const double* wrench_out() const { return wrench_out_; }
+  // Controllers, after each Step: the first time its output is nonzero on a
+  // DOF it does not own (which never reaches the vehicle), warns once on
+  // stderr naming the plugin, the DOFs and the dofs="..." that would own them.
+  void WarnUnownedOutput(double t);
   const int32_t* owned() const { return plugin_.owned; }
   const PluginModel& plugin() const { return plugin_; }
   std::string Label() const;
@@ -105,6 +109,7 @@ class PluginInstance {
   void* self_ = nullptr;
   double wrench_out_[6] = {0, 0, 0, 0, 0, 0};  // controllers: the held output (running state)
   bool publishes_potential_ = false;
+  bool warned_unowned_ = false;  // not running state: a reset or restore does not repeat the warning
   std::map<int, std::vector<double>> mesh_buffers_;
   std::vector<std::string> errors_;
   std::vector<std::string> error_prefixes_;

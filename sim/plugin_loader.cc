@@ -10,13 +10,8 @@
 #include <set>
 
 #include "sim/error.h"
+#include "sim/install_paths.h"
 
-#ifndef FATHOM_BUILD_PLUGIN_DIR
-#define FATHOM_BUILD_PLUGIN_DIR ""
-#endif
-#ifndef FATHOM_INSTALL_PLUGIN_DIR
-#define FATHOM_INSTALL_PLUGIN_DIR ""
-#endif
 
 namespace fathom {
 namespace fs = std::filesystem;
@@ -34,27 +29,10 @@ const char* KindName(int kind) {
 }
 
 std::vector<std::string> PluginLoader::DefaultSearchPath() {
-  std::vector<std::string> out;
-  if (const char* env = std::getenv("FATHOM_PLUGIN_PATH")) {
-    std::string s(env);
-    size_t start = 0;
-    while (start <= s.size()) {
-      const size_t colon = s.find(':', start);
-      const std::string part = s.substr(start, colon == std::string::npos ? std::string::npos : colon - start);
-      if (!part.empty()) out.push_back(part);
-      if (colon == std::string::npos) break;
-      start = colon + 1;
-    }
-  }
-  if (*FATHOM_BUILD_PLUGIN_DIR && fs::is_directory(FATHOM_BUILD_PLUGIN_DIR)) out.push_back(FATHOM_BUILD_PLUGIN_DIR);
-  char exe[4096];
-  const ssize_t n = readlink("/proc/self/exe", exe, sizeof exe - 1);
-  if (n > 0) {
-    exe[n] = '\0';
-    const fs::path p = fs::path(exe).parent_path().parent_path() / "lib" / "fathom" / "plugins";
-    if (fs::is_directory(p)) out.push_back(p.string());
-  }
-  if (*FATHOM_INSTALL_PLUGIN_DIR && fs::is_directory(FATHOM_INSTALL_PLUGIN_DIR)) out.push_back(FATHOM_INSTALL_PLUGIN_DIR);
+  // $FATHOM_PLUGIN_PATH, then this fathom's own folders: the build tree's for
+  // a build-tree binary, its install prefix's for an installed one (sim/install_paths.h).
+  std::vector<std::string> out = PathListFromEnv("FATHOM_PLUGIN_PATH");
+  for (const std::string& d : OwnPluginDirs()) out.push_back(d);
   // Drop duplicates, keep order.
   std::vector<std::string> unique;
   std::set<std::string> seen;

@@ -502,6 +502,7 @@ void Simulation::RunPhase(int kind) {
       if (p->kind() == kind && p->Due(step_)) {
         p->Step(t, step_);
         CheckOutputs(*p, t);
+        if (kind == FATHOM_KIND_CONTROLLER) p->WarnUnownedOutput(t);
       }
     if (kind == FATHOM_KIND_CONTROLLER) {
       // Owned DOFs of every controller into "tau" (zero-order hold between updates).

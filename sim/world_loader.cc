@@ -2,6 +2,7 @@
 
 #include <tinyxml2.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -12,6 +13,7 @@
 #include <sstream>
 
 #include "sim/error.h"
+#include "sim/install_paths.h"
 #include "sim/xml_error.h"
 #include <fathom/text.h>
 
@@ -274,8 +276,20 @@ void ApplyOverride(XMLDocument* doc, const SetOverride& o) {
       const char* label = c->Attribute("name") ? c->Attribute("name") : c->Attribute("file");
       if (label) labels.push_back(label);
     }
-    if (matches.empty())
+    // An optional element of which a world has at most one (<physics>, <water>,
+    // <log>, <render>) is created when absent: --set log.rate=50 works on a world
+    // without <log>, as if it had an empty one.
+    static const std::set<std::string> kSingletons = {"physics", "water", "log", "render"};
+    if (matches.empty() && cur == doc->RootElement() && sel.empty() && kSingletons.count(name)) {
+      XMLElement* made = doc->NewElement(name.c_str());
+      cur->InsertFirstChild(made);
+      matches.push_back(made);
+    }
+    if (matches.empty()) {
+      std::sort(names_here.begin(), names_here.end());
+      names_here.erase(std::unique(names_here.begin(), names_here.end()), names_here.end());
       throw InputError(where + "no <" + name + "> in <" + cur->Name() + ">" + DidYouMean(name, names_here));
+    }
     XMLElement* next = nullptr;
     if (sel.empty()) {
       if (matches.size() > 1)
@@ -405,11 +419,29 @@ WorldSpec Parse(XMLDocument& doc, const std::string& path, const std::vector<Set
     }
     vs.name = ck.Name(v, "name");
     if (!vehicle_names.insert(vs.name).second) ck.Fail(v, "a vehicle named '" + vs.name + "' exists already");
-    fs::path model = v->Attribute("model");
-    if (model.is_relative()) model = fs::path(w.dir) / model;
-    vs.model = model.lexically_normal().string();
-    if (!fs::is_regular_file(vs.model))
-      ck.Fail(v, "<vehicle model>: model file not found: " + vs.model + " (paths are relative to the world file)");
+    std::string model_attr = v->Attribute("model");
+    const bool uri = model_attr.rfind("model://", 0) == 0;
+    if (uri) model_attr = model_attr.substr(8);
+    fs::path model = model_attr;
+    // A name (no folder, no file extension, or model://NAME) is looked up on the
+    // model path, as gz-sim resolves model URIs: $FATHOM_MODEL_PATH, then fathom's
+    // own models (sim/install_paths.h). Anything else is a file relative to the world.
+    if (uri || (model_attr.find('/') == std::string::npos && !model.has_extension() && !model_attr.empty())) {
+      std::string looked;
+      vs.model = FindModelByName(model_attr, &looked);
+      if (vs.model.empty())
+        ck.Fail(v, "<vehicle model>: no model named '" + model_attr +
+                       "' on the model path ($FATHOM_MODEL_PATH, then fathom's own models; NAME/NAME.urdf, "
+                       "NAME/model.urdf or NAME.urdf); looked in:" +
+                       (looked.empty() ? std::string("\n  (no folders)") : looked) +
+                       "\n(a file is a path relative to the world file, e.g. ../models/" + model_attr + "/" +
+                       model_attr + ".urdf)");
+    } else {
+      if (model.is_relative()) model = fs::path(w.dir) / model;
+      vs.model = model.lexically_normal().string();
+      if (!fs::is_regular_file(vs.model))
+        ck.Fail(v, "<vehicle model>: model file not found: " + vs.model + " (paths are relative to the world file)");
+    }
     ck.Children(v, {"pose", "velocity", "plugin"}, {"pose", "velocity"});
     if (const XMLElement* p = v->FirstChildElement("pose")) {
       ck.Attributes(p, {"xyz", "rpy"});

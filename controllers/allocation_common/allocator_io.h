@@ -16,10 +16,17 @@
 //   sat_1 .. sat_n            +1 at its maximum, -1 at its minimum, 0 inside
 //   alloc_err_X .. (rows S)   T_S f - tau_S (N, N m): the wrench not delivered
 // Metrics (summary.json):
-//   sat_time_1 .. sat_time_n  time the thruster was commanded at a limit (s)
+//   sat_time_1 .. sat_time_n  time the thruster was commanded at a limit (s;
+//                             saturated updates x the update period, on the step grid)
 //   sat_time_any              time at least one was (s)
-//   max_alloc_err_X .. (S)    max |T_S f - tau_S| per row (N, N m)
-//   max_alloc_err             the largest of those (mixed units: N and N m)
+//   max_alloc_err_X .. (S)    max |T_S f - tau_S| per row: X Y Z in N, K M N in N m
+//                             (one per DOF: forces and moments are not compared)
+// Warning (Finish): when a row's max_alloc_err exceeds 1 % of what the
+// thrusters can produce on that row alone, one line per allocator naming each
+// such DOF with its unit, the largest wrench commanded there and the range the
+// thrusters give (sum over thrusters of T_ri times min or max thrust): the
+// controller asks for more than the vehicle can do (lower its gains or its
+// max_output).
 #ifndef FATHOM_CONTROLLERS_ALLOCATION_COMMON_ALLOCATOR_IO_H_
 #define FATHOM_CONTROLLERS_ALLOCATION_COMMON_ALLOCATOR_IO_H_
 
@@ -31,6 +38,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -134,11 +142,21 @@ inline std::string RankAdvice(const marine::Matrix6Xd& T, const std::vector<int>
 // Log columns and metrics shared by the allocators.
 class AllocationRecord {
  public:
-  void Configure(const Host& host, int n, const std::vector<int>& rows) {
+  void Configure(const Host& host, const ThrusterSetup& setup, const std::vector<int>& rows) {
+    const int n = setup.n;
     rows_ = rows;
+    tau_ = setup.tau;
     f_.assign(static_cast<size_t>(n), 0.0);
     sat_.assign(static_cast<size_t>(n), 0.0);
     err_.assign(rows.size(), 0.0);
+    cap_lo_.assign(rows.size(), 0.0);
+    cap_hi_.assign(rows.size(), 0.0);
+    for (size_t k = 0; k < rows.size(); ++k)
+      for (int i = 0; i < n; ++i) {
+        const double a = setup.T(rows[k], i) * setup.lo[i], b = setup.T(rows[k], i) * setup.hi[i];
+        cap_lo_[k] += std::min(a, b);
+        cap_hi_[k] += std::max(a, b);
+      }
     for (int i = 0; i < n; ++i) host.LogColumn("f_" + std::to_string(i + 1), &f_[static_cast<size_t>(i)]);
     for (int i = 0; i < n; ++i) host.LogColumn("sat_" + std::to_string(i + 1), &sat_[static_cast<size_t>(i)]);
     for (size_t k = 0; k < rows.size(); ++k)
@@ -149,14 +167,15 @@ class AllocationRecord {
     std::fill(f_.begin(), f_.end(), 0.0);
     std::fill(sat_.begin(), sat_.end(), 0.0);
     std::fill(err_.begin(), err_.end(), 0.0);
-    sat_time_.assign(f_.size(), 0.0);
+    sat_steps_.assign(f_.size(), 0);
     max_err_.assign(err_.size(), 0.0);
-    sat_any_ = 0.0;
+    max_tau_.assign(err_.size(), 0.0);
+    sat_any_ = 0;
   }
   // Running state: the logged values (held between updates) and the metric sums.
   template <class S>
   void State(S& s) {
-    s(f_, sat_, err_, sat_time_, max_err_, sat_any_);
+    s(f_, sat_, err_, sat_steps_, max_err_, max_tau_, sat_any_, dt_);
   }
   void Record(const Eigen::VectorXd& f, const Eigen::VectorXi& flag, const Eigen::VectorXd& err, double dt) {
     bool any = false;
@@ -164,30 +183,52 @@ class AllocationRecord {
       const Eigen::Index k = static_cast<Eigen::Index>(i);
       f_[i] = f[k];
       sat_[i] = flag[k];
-      if (flag[k] != 0) sat_time_[i] += dt, any = true;
+      if (flag[k] != 0) ++sat_steps_[i], any = true;
     }
-    if (any) sat_any_ += dt;
+    if (any) ++sat_any_;
+    dt_ = dt;
     for (size_t r = 0; r < err_.size(); ++r) {
       err_[r] = err[static_cast<Eigen::Index>(r)];
       max_err_[r] = std::max(max_err_[r], std::fabs(err_[r]));
+      if (tau_) max_tau_[r] = std::max(max_tau_[r], std::fabs(tau_[rows_[r]]));
     }
   }
   void Report(const Host& host) const {
-    for (size_t i = 0; i < sat_time_.size(); ++i) host.Metric("sat_time_" + std::to_string(i + 1), sat_time_[i]);
-    host.Metric("sat_time_any", sat_any_);
-    double worst = 0.0;
+    for (size_t i = 0; i < sat_steps_.size(); ++i)
+      host.Metric("sat_time_" + std::to_string(i + 1), GridTime(sat_steps_[i], dt_));
+    host.Metric("sat_time_any", GridTime(sat_any_, dt_));
+    std::string short_of;
     for (size_t r = 0; r < max_err_.size(); ++r) {
-      host.Metric(std::string("max_alloc_err_") + marine::RowNames()[static_cast<size_t>(rows_[r])], max_err_[r]);
-      worst = std::max(worst, max_err_[r]);
+      const size_t row = static_cast<size_t>(rows_[r]);
+      host.Metric(std::string("max_alloc_err_") + marine::RowNames()[row], max_err_[r]);
+      const double span = cap_hi_[r] - cap_lo_[r];
+      if (!(max_err_[r] > 0.01 * span)) continue;
+      const std::string unit = row < 3 ? " N" : " N m";
+      short_of += std::string(short_of.empty() ? "" : "; ") + marine::RowNames()[row] + " up to " +
+                  Fixed(max_err_[r]) + unit + " short (commanded up to " + Fixed(max_tau_[r]) + unit +
+                  ", the thrusters give " + Fixed(cap_lo_[r]) + " to " + Fixed(cap_hi_[r]) + unit +
+                  " on this DOF alone)";
     }
-    host.Metric("max_alloc_err", worst);
+    if (!short_of.empty())
+      host.Warn("the thrusters could not deliver the commanded wrench: " + short_of +
+                ". The controller asks for more than the vehicle can do: lower its gains or its max_output "
+                "(alloc_err_<DOF> in the log shows when)");
   }
 
  private:
+  static std::string Fixed(double v) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.3g", v);
+    return buf;
+  }
   std::vector<int> rows_;
+  const double* tau_ = nullptr;
   std::vector<double> f_, sat_, err_;  // logged: addresses fixed at configure
-  std::vector<double> sat_time_, max_err_;
-  double sat_any_ = 0.0;
+  std::vector<double> cap_lo_, cap_hi_;  // per row: what the thrusters can produce on it alone (N, N m)
+  std::vector<uint64_t> sat_steps_;
+  std::vector<double> max_err_, max_tau_;
+  uint64_t sat_any_ = 0;
+  double dt_ = 0.0;
 };
 
 // Reads tau_S off the bus; throws on a non-finite component and warns once

@@ -29,7 +29,7 @@
 //
 // Needs <plugin file="thrusters" command="thrust"/> on the same vehicle.
 // Bus, log columns and metrics: allocator_io.h (f_i, sat_i, alloc_err_<row>;
-// sat_time_i, sat_time_any, max_alloc_err_<row>, max_alloc_err), plus
+// sat_time_i, sat_time_any, max_alloc_err_<row>, a warning when the thrusters fall short), plus
 //   log column  qp_iters            active-set iterations of this step's solve
 //   metrics     qp_max_iters        the most iterations one solve took
 //               qp_failures         solves that hit the iteration cap (their f is feasible, not optimal)
@@ -93,7 +93,7 @@ class QpAllocation {
     cmd_ = setup.cmd;
     n_ = setup.n;
     tau_.Configure(host, setup.tau, rows_, "qp_allocation");
-    record_.Configure(host, n_, rows_);
+    record_.Configure(host, setup, rows_);
     host.LogColumn("qp_iters", &iters_);
     for (int i = 0; i < n_; ++i) cmd_[i] = 0.0;
   }

@@ -28,7 +28,7 @@
 // Needs <plugin file="thrusters" command="thrust"/> on the same vehicle
 // (refused otherwise, with that fix in the message).
 // Bus, log columns and metrics: allocator_io.h (f_i, sat_i, alloc_err_<row>;
-// sat_time_i, sat_time_any, max_alloc_err_<row>, max_alloc_err), plus
+// sat_time_i, sat_time_any, max_alloc_err_<row>, a warning when the thrusters fall short), plus
 //   log column  alloc_scale    the scale factor a in (0, 1] (1: nothing saturated; clip: always 1)
 //   metric      min_alloc_scale the smallest a of the run
 //
@@ -85,7 +85,7 @@ class StaticAllocation {
     cmd_ = setup.cmd;
     n_ = setup.n;
     tau_.Configure(host, setup.tau, rows_, "static_allocation");
-    record_.Configure(host, n_, rows_);
+    record_.Configure(host, setup, rows_);
     host.LogColumn("alloc_scale", &scale_);
     for (int i = 0; i < n_; ++i) cmd_[i] = 0.0;
   }

@@ -15,8 +15,12 @@
 // Fields listed in FATHOM_PARAMS become parameters (attributes of <plugin> in
 // the world file) with their initialisers as defaults; supported types are
 // double, int, bool, std::string, std::vector<double> and std::array<double, N>.
-// Optional members: `void Setup(fathom::Host&)` (after parameters are read;
-// throw to reject values); `template <class S> void State(S& s)` listing the
+// Optional members: `void Setup(fathom::Host& host)` (after parameters are
+// read; throw to reject values; host.LogColumn("err_z", &err) adds a column of
+// a member to <vehicle>.csv, logged as it is at each log row); `void
+// Finish(fathom::Host& host)` (after the run: host.Metric("rms_err_z", value)
+// puts a number in summary.json, under the plugin's name);
+// `template <class S> void State(S& s)` listing the
 // members Compute changes (an integral, a filter), needed only when the struct
 // is not trivially copyable (a std::string or std::vector parameter): a plain
 // struct of numbers is saved, restored and reset whole; `void Reset(uint64_t
@@ -25,7 +29,8 @@
 // `in.state` is the measured state ("state_meas"), `in.ref` / `in.ref_dot` the
 // references; `out` is the body wrench (FRD, at the origin). Only the DOFs the
 // world file gives the controller (dofs="...", default the third macro
-// argument) reach the vehicle; the others are ignored.
+// argument) reach the vehicle; the others are ignored, and the host warns once
+// when one of them is nonzero (naming the DOF and the dofs="..." to write).
 #ifndef FATHOM_CONTROLLER_H_
 #define FATHOM_CONTROLLER_H_
 
@@ -173,6 +178,10 @@ class ControllerPlugin {
   template <class U = T, class = std::enable_if_t<detail::HasResetSeed<U>::value>>
   void Reset(uint64_t seed) {
     impl_.Reset(seed);
+  }
+  template <class U = T, class = std::enable_if_t<detail::HasFinish<U>::value>>
+  void Finish(Host& host) {
+    impl_.Finish(host);
   }
   void Step(const StepInfo& info) {
     Wrench out{};

@@ -9,6 +9,13 @@
 //   DidYouMean: the closest candidate by case-insensitive edit distance, if it
 //             is within max(2, |word|/3) edits; else the candidates when they
 //             are few; else nothing.
+// And writing times for people (summary.json, messages; logs keep exact doubles):
+//   GridTime(k, dt): the time of physics step k, k dt, as the double nearest
+//             the decimal k dt when dt is a decimal of at most 9 places (7135
+//             steps of 0.01 s give 71.35, not 71.35000000000001); else k * dt.
+//   OnGrid(t, dt):   GridTime of the step nearest t.
+//   RoundDuration(s): a measured duration to the microsecond (0.3, not
+//             0.30000000000000004); non-finite values unchanged.
 #ifndef FATHOM_TEXT_H_
 #define FATHOM_TEXT_H_
 
@@ -20,6 +27,25 @@
 #include <vector>
 
 namespace fathom {
+
+inline double GridTime(unsigned long long k, double dt) {
+  double scale = 1.0;
+  for (int d = 0; d <= 9; ++d, scale *= 10.0) {
+    const double m = std::round(dt * scale);
+    if (m >= 1.0 && std::fabs(m / scale - dt) <= 1e-12 * dt) {
+      const double km = static_cast<double>(k) * m;  // exact below 2^53
+      return km < 9007199254740992.0 ? km / scale : static_cast<double>(k) * dt;
+    }
+  }
+  return static_cast<double>(k) * dt;
+}
+inline double OnGrid(double t, double dt) {
+  if (!(dt > 0) || !std::isfinite(t) || t < 0) return t;
+  return GridTime(static_cast<unsigned long long>(std::llround(t / dt)), dt);
+}
+inline double RoundDuration(double s) {
+  return std::isfinite(s) && std::fabs(s) < 1e9 ? std::round(s * 1e6) / 1e6 : s;
+}
 
 inline bool IsBlank(char c) { return c == ' ' || c == '\t' || c == '\n' || c == '\r'; }
 

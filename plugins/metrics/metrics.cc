@@ -38,6 +38,8 @@ class Metrics {
   void Configure(const Params& params, fathom::Host& host) {
     from_ = params.Double("from", 0.0);
     duration_ = host.world().duration;
+    dt_ = host.world().step;
+    period_ = host.period();
     params.Check(from_ >= 0.0 && from_ < duration_, "from", "a time in [0, duration)");
     band_ = params.Double("band", 0.05);
     params.Check(band_ > 0.0 && band_ < 1.0, "band", "a fraction in (0, 1)");
@@ -72,7 +74,7 @@ class Metrics {
                              " elements (min,max per thruster) for the " + std::to_string(nt) + " thrusters");
       thrust_ = host.Signal("thruster_thrust", nt);
       limits_ = host.Signal("thruster_limits", 2 * nt);
-      sat_time_.assign(static_cast<size_t>(nt), 0.0);
+      sat_steps_.assign(static_cast<size_t>(nt), 0);
       host.LogColumn("m_sat_count", &sat_count_);
     }
     for (int i = 0; i < 12; ++i)
@@ -82,7 +84,7 @@ class Metrics {
   // Everything accumulated for the summary, and the logged values.
   template <class S>
   void State(S& s) {
-    s(vars_, chatter_, sat_time_, sat_any_, sat_count_);
+    s(vars_, chatter_, sat_steps_, sat_any_steps_, sat_count_);
   }
 
   void Step(const fathom::StepInfo& info) {
@@ -102,14 +104,18 @@ class Metrics {
           if (std::fabs(jump) > threshold_) {
             CloseStep(&v);
             v.open = true;
+            v.moved = false;
             v.step_t0 = t;
-            v.step_size = jump;
+            v.step_k0 = info.step;
+            v.step_ref = ref;
+            v.step = m::StepAnalyzer(jump, band_);
+          } else if (v.open && !v.moved &&
+                     std::fabs(IsAngle(i) ? m::WrapAngle(ref - v.step_ref) : ref - v.step_ref) >
+                         kHeldTolerance * (1.0 + std::fabs(v.step_ref))) {
+            v.moved = true;  // the reference did not hold after its jump: not a step response
           }
         }
-        if (v.open) {
-          v.win_t.push_back(t - v.step_t0);
-          v.win_d.push_back(IsAngle(i) ? m::WrapAngle(y - ref) : y - ref);
-        }
+        if (v.open && !v.moved) v.step.Add(t - v.step_t0, IsAngle(i) ? m::WrapAngle(y - ref) : y - ref);
       }
       v.prev_ref = ref;
       v.has_prev = true;
@@ -119,12 +125,12 @@ class Metrics {
     // The last sample (t = duration) starts no step: it adds no saturated time.
     if (thrust_ && t < duration_ - 0.5 * info.dt) {
       int count = 0;
-      for (size_t k = 0; k < sat_time_.size(); ++k)
+      for (size_t k = 0; k < sat_steps_.size(); ++k)
         if (m::Saturated(thrust_[k], limits_[2 * k], limits_[2 * k + 1])) {
-          sat_time_[k] += info.dt;
+          ++sat_steps_[k];
           ++count;
         }
-      if (count > 0) sat_any_ += info.dt;
+      if (count > 0) ++sat_any_steps_;
       sat_count_ = count;
     }
   }
@@ -138,59 +144,75 @@ class Metrics {
       host.Metric("rms_err_" + n, v.stats.rms());
       host.Metric("max_err_" + n, v.stats.max_abs());
       host.Metric("mean_abs_err_" + n, v.stats.mean_abs());
+      std::string not_risen, not_settled;
       for (size_t j = 0; j < v.results.size(); ++j) {
         const m::StepResult& r = v.results[j];
         const std::string p = "step" + std::to_string(j + 1) + "_" + n + "_";
+        const std::string at =
+            std::to_string(j + 1) + " (t=" + fathom::FormatDouble(fathom::GridTime(v.step_steps[j], dt_)) + " s)";
         host.Metric(p + "overshoot_pct", r.overshoot_pct);
         if (r.rose)
-          host.Metric(p + "rise_s", r.rise_s);
+          host.Metric(p + "rise_s", fathom::RoundDuration(r.rise_s));
         else
-          host.Warn("metrics: step " + std::to_string(j + 1) + " of " + n + " at t=" +
-                    fathom::FormatDouble(v.step_times[j]) + " s never reached 90 %; " + p + "rise_s not reported");
+          not_risen += (not_risen.empty() ? "" : ", ") + at;
         if (r.settled)
-          host.Metric(p + "settle_s", r.settle_s);
+          host.Metric(p + "settle_s", fathom::RoundDuration(r.settle_s));
         else
-          host.Warn("metrics: step " + std::to_string(j + 1) + " of " + n + " at t=" +
-                    fathom::FormatDouble(v.step_times[j]) + " s did not settle within the band; " + p +
-                    "settle_s not reported");
+          not_settled += (not_settled.empty() ? "" : ", ") + at;
       }
+      // One line per variable and kind, however many steps.
+      if (!not_risen.empty())
+        host.Warn("metrics: " + n + " never reached 90 % of its step in step " + not_risen +
+                  "; their step<j>_" + n + "_rise_s are not reported");
+      if (!not_settled.empty())
+        host.Warn("metrics: " + n + " did not settle within the band after step " + not_settled +
+                  "; their step<j>_" + n + "_settle_s are not reported");
     }
     for (int c = 0; c < 6; ++c) host.Metric(std::string("chatter_tau_") + kTau[c], chatter_[c].chatter());
     if (thrust_) {
-      for (size_t k = 0; k < sat_time_.size(); ++k) host.Metric("sat_time_" + std::to_string(k + 1), sat_time_[k]);
-      host.Metric("sat_time_any", sat_any_);
+      for (size_t k = 0; k < sat_steps_.size(); ++k)
+        host.Metric("sat_time_" + std::to_string(k + 1), fathom::GridTime(sat_steps_[k], period_));
+      host.Metric("sat_time_any", fathom::GridTime(sat_any_steps_, period_));
     }
   }
 
  private:
+  // A reference that changes after its jump by more than this (relative to
+  // 1 + |ref|) was not held: a moving reference (guidance), not a step.
+  static constexpr double kHeldTolerance = 1e-9;
+
   struct Var {
     bool tracked = false, active = false;
     double err = 0.0;
     m::ErrorStats stats;
     bool has_prev = false;
     double prev_ref = 0.0;
-    bool open = false;
-    double step_t0 = 0.0, step_size = 0.0;
-    std::vector<double> win_t, win_d;
-    std::vector<m::StepResult> results;
-    std::vector<double> step_times;
+    bool open = false, moved = false;
+    double step_t0 = 0.0, step_ref = 0.0;
+    uint64_t step_k0 = 0;
+    m::StepAnalyzer step;  // the open step, in constant memory
+    std::vector<m::StepResult> results;  // one per step whose reference held
+    std::vector<uint64_t> step_steps;    // the physics step each of them started at
     // All but `tracked` (configured) changes during the run.
     template <class S>
     void State(S& s) {
-      s(active, err, stats, has_prev, prev_ref, open, step_t0, step_size, win_t, win_d, results, step_times);
+      s(active, err, stats, has_prev, prev_ref, open, moved, step_t0, step_ref, step_k0, step, results, step_steps);
     }
   };
 
+  // A step whose reference moved before the next jump (a guidance plugin's
+  // continuously changing reference) is dropped without a word: rise and
+  // settling times mean nothing there, and the tracking errors cover it.
   void CloseStep(Var* v) {
     if (!v->open) return;
-    v->results.push_back(m::AnalyzeStep(v->win_t, v->win_d, v->step_size, band_));
-    v->step_times.push_back(v->step_t0);
+    if (!v->moved && v->step.samples() > 0) {
+      v->results.push_back(v->step.Result());
+      v->step_steps.push_back(v->step_k0);
+    }
     v->open = false;
-    v->win_t.clear();
-    v->win_d.clear();
   }
 
-  double duration_ = 0.0;
+  double duration_ = 0.0, dt_ = 0.001, period_ = 0.001;  // run length, physics step, update period (s)
   double from_ = 0.0, band_ = 0.05, threshold_ = 0.01;
   bool auto_ = true;
   std::array<Var, 12> vars_;
@@ -200,8 +222,8 @@ class Metrics {
   const double* thrust_ = nullptr;
   const double* limits_ = nullptr;
   std::array<fathom::marine::ChannelStats, 6> chatter_;
-  std::vector<double> sat_time_;
-  double sat_any_ = 0.0;
+  std::vector<uint64_t> sat_steps_;  // saturated physics steps per thruster
+  uint64_t sat_any_steps_ = 0;
   double sat_count_ = 0.0;
 };
 

@@ -31,7 +31,19 @@
 //                     0 if the output never leaves the band
 //                     A rise or settling time that does not happen in its window
 //                     (the output never reaches 90 %, or is outside the band at
-//                     the window's end) is not reported; the plugin warns instead.
+//                     the window's end) is not reported; the plugin warns instead,
+//                     one line per variable listing those steps.
+//                     A step whose reference does not hold after its jump (it
+//                     changes by more than 1e-9 (1 + |ref|) before the next jump:
+//                     a guidance plugin's moving reference) is not a step
+//                     response: it is skipped, unnumbered and silently.
+//                     The window is analysed as it arrives (StepAnalyzer): the
+//                     plugin's memory does not grow with the length of a step.
+//   times             step start times in messages are on the physics-step grid
+//                     (GridTime of <fathom/text.h>: t=71.35, not
+//                     71.35000000000001), rise_s and settle_s are rounded to the
+//                     microsecond, sat_time_* are the saturated update count
+//                     times the update period (GridTime).
 //   chatter_tau_<c>   total variation of tau component c per second,
 //                     sum_k |tau_c[k] - tau_c[k-1]| / (t_last - t_first), N/s or
 //                     N m/s, c = X Y Z K M N; the definition of the SMC plugins'
@@ -107,55 +119,79 @@ struct StepResult {
   double settle_s = 0.0;
 };
 
-// Analyses one step. `t` are the sample times relative to the step (t[0] = 0,
-// increasing), `d` the error to the new reference value (output - ref_new,
-// wrapped for angles), `size` the step D = ref_new - ref_old (nonzero), `band`
-// the settling band as a fraction of |D|.
+// Analyses one step as its samples arrive, in constant memory (a step that
+// stays open for a whole 24-hour mission costs the same as a 1-second one).
+// Add(t, d) takes the samples in order: t relative to the step (t[0] = 0,
+// increasing), d the error to the new reference value (output - ref_new,
+// wrapped for angles). `size` is the step D = ref_new - ref_old (nonzero),
+// `band` the settling band as a fraction of |D|. Result() gives exactly what
+// the definitions in the header comment say (the same arithmetic as a pass
+// over the stored window would do).
+class StepAnalyzer {
+ public:
+  StepAnalyzer() = default;
+  StepAnalyzer(double size, double band) : size_(size), band_(band) {}
+
+  void Add(double t, double d) {
+    if (size_ == 0.0) return;
+    const double s = size_ > 0 ? 1.0 : -1.0, mag = std::fabs(size_), lim = band_ * mag;
+    // Progress p = 1 + sgn(D) d / |D|: 0 at the old value, 1 at the new one.
+    const double p = 1.0 + s * d / mag;
+    peak_ = std::max(peak_, s * d);
+    const auto cross = [&](double lvl, double* at) {  // first crossing of lvl, interpolated
+      if (*at >= 0.0 || p < lvl) return;
+      *at = n_ == 0 ? t : prev_t_ + (t - prev_t_) * (lvl - prev_p_) / (p - prev_p_);
+    };
+    cross(0.1, &t10_);
+    cross(0.9, &t90_);
+    const bool in = std::fabs(d) <= lim;
+    if (n_ == 0) {
+      first_t_ = t;
+    } else if (in && !prev_in_) {
+      // The entry into the band after the last sample outside it (linear
+      // interpolation at the edge it left on).
+      const double edge = prev_d_ > 0 ? lim : -lim;
+      entry_t_ = prev_t_ + (t - prev_t_) * (prev_d_ - edge) / (prev_d_ - d);
+    }
+    if (!in) ever_out_ = true;
+    prev_in_ = in;
+    prev_t_ = t, prev_d_ = d, prev_p_ = p;
+    ++n_;
+  }
+
+  long samples() const { return n_; }
+
+  StepResult Result() const {
+    StepResult r;
+    if (n_ == 0 || size_ == 0.0) return r;
+    r.overshoot_pct = 100.0 * peak_ / std::fabs(size_);
+    if (t90_ >= 0.0) {
+      r.rose = true;
+      r.rise_s = t90_ - t10_;
+    }
+    if (prev_in_) {
+      r.settled = true;
+      r.settle_s = ever_out_ ? entry_t_ : first_t_;
+    }
+    return r;
+  }
+
+ private:
+  double size_ = 0.0, band_ = 0.05;
+  long n_ = 0;
+  double peak_ = 0.0, t10_ = -1.0, t90_ = -1.0;
+  double first_t_ = 0.0, entry_t_ = 0.0;
+  bool ever_out_ = false, prev_in_ = false;
+  double prev_t_ = 0.0, prev_d_ = 0.0, prev_p_ = 0.0;
+};
+
+// The same analysis over a stored window: t and d as for StepAnalyzer::Add.
 inline StepResult AnalyzeStep(const std::vector<double>& t, const std::vector<double>& d, double size,
                               double band) {
-  StepResult r;
+  StepAnalyzer a(size, band);
   const size_t n = std::min(t.size(), d.size());
-  if (n == 0 || size == 0.0) return r;
-  const double s = size > 0 ? 1.0 : -1.0;
-  const double mag = std::fabs(size);
-  // Progress p = 1 + sgn(D) d / |D|: 0 at the old value, 1 at the new one.
-  const auto p = [&](size_t k) { return 1.0 + s * d[k] / mag; };
-  double peak = 0.0;
-  for (size_t k = 0; k < n; ++k) peak = std::max(peak, s * d[k]);
-  r.overshoot_pct = 100.0 * peak / mag;
-  // First crossing time of progress level `lvl` (interpolated), or -1.
-  const auto cross = [&](double lvl) {
-    if (p(0) >= lvl) return t[0];
-    for (size_t k = 1; k < n; ++k)
-      if (p(k) >= lvl) {
-        const double a = p(k - 1), b = p(k);
-        return t[k - 1] + (t[k] - t[k - 1]) * (lvl - a) / (b - a);
-      }
-    return -1.0;
-  };
-  const double t10 = cross(0.1), t90 = cross(0.9);
-  if (t90 >= 0.0) {
-    r.rose = true;
-    r.rise_s = t90 - t10;
-  }
-  const double lim = band * mag;
-  if (std::fabs(d[n - 1]) <= lim) {
-    r.settled = true;
-    size_t last_out = n;  // index of the last sample outside the band
-    for (size_t k = n; k-- > 0;)
-      if (std::fabs(d[k]) > lim) {
-        last_out = k;
-        break;
-      }
-    if (last_out == n) {
-      r.settle_s = t[0];
-    } else {
-      const double a = d[last_out], b = d[last_out + 1];
-      const double edge = a > 0 ? lim : -lim;  // the side it left on
-      r.settle_s = t[last_out] + (t[last_out + 1] - t[last_out]) * (a - edge) / (a - b);
-    }
-  }
-  return r;
+  for (size_t k = 0; k < n; ++k) a.Add(t[k], d[k]);
+  return a.Result();
 }
 
 // Saturation of one thruster: at a limit within 0.1 % of its range.

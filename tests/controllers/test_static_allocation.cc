@@ -321,7 +321,8 @@ TEST(StaticAllocationPlugin, TheWrenchReachingTheVehicleIsTau) {
   const auto& m = w.sim->metrics().at("rov").at("static_allocation");
   EXPECT_EQ(m.at("sat_time_any"), 0.0);
   EXPECT_EQ(m.at("min_alloc_scale"), 1.0);
-  EXPECT_LT(m.at("max_alloc_err"), 1e-12);
+  for (const char* row : {"X", "Y", "Z", "K", "M", "N"}) EXPECT_LT(m.at(std::string("max_alloc_err_") + row), 1e-12) << row;
+  EXPECT_EQ(m.count("max_alloc_err"), 0u);  // no metric mixes N and N m
 }
 
 TEST(StaticAllocationPlugin, FirstOrderThrustersSettleOnTau) {

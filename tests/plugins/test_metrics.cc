@@ -1,12 +1,14 @@
 // metrics plugin: the pure step/error/saturation math on synthetic signals with
 // analytic answers, and whole runs through the world fixture.
 #include <fathom/marine/channel_stats.h>
+#include <fathom/text.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <map>
+#include <type_traits>
 #include <string>
 #include <vector>
 
@@ -106,6 +108,91 @@ TEST(MetricsMath, NotReachedNotSettledAndAlwaysInBand) {
   ASSERT_TRUE(r.rose);
   EXPECT_EQ(r.rise_s, 0.0);
   EXPECT_NEAR(r.overshoot_pct, 1.0, 1e-12);
+}
+
+// The analysis as it was before it streamed (a stored window, two passes):
+// the independent reference the streaming StepAnalyzer must equal bit for bit.
+m::StepResult StoredWindowReference(const std::vector<double>& t, const std::vector<double>& d, double size,
+                                    double band) {
+  m::StepResult r;
+  const size_t n = std::min(t.size(), d.size());
+  if (n == 0 || size == 0.0) return r;
+  const double s = size > 0 ? 1.0 : -1.0, mag = std::fabs(size);
+  const auto p = [&](size_t k) { return 1.0 + s * d[k] / mag; };
+  double peak = 0.0;
+  for (size_t k = 0; k < n; ++k) peak = std::max(peak, s * d[k]);
+  r.overshoot_pct = 100.0 * peak / mag;
+  const auto cross = [&](double lvl) {
+    if (p(0) >= lvl) return t[0];
+    for (size_t k = 1; k < n; ++k)
+      if (p(k) >= lvl) return t[k - 1] + (t[k] - t[k - 1]) * (lvl - p(k - 1)) / (p(k) - p(k - 1));
+    return -1.0;
+  };
+  const double t10 = cross(0.1), t90 = cross(0.9);
+  if (t90 >= 0.0) r.rose = true, r.rise_s = t90 - t10;
+  const double lim = band * mag;
+  if (std::fabs(d[n - 1]) <= lim) {
+    r.settled = true;
+    size_t last_out = n;
+    for (size_t k = n; k-- > 0;)
+      if (std::fabs(d[k]) > lim) {
+        last_out = k;
+        break;
+      }
+    if (last_out == n) {
+      r.settle_s = t[0];
+    } else {
+      const double a = d[last_out], b = d[last_out + 1], edge = a > 0 ? lim : -lim;
+      r.settle_s = t[last_out] + (t[last_out + 1] - t[last_out]) * (a - edge) / (a - b);
+    }
+  }
+  return r;
+}
+
+TEST(MetricsMath, StreamingStepAnalysisEqualsTheStoredWindowInConstantMemory) {
+  static_assert(std::is_trivially_copyable_v<m::StepAnalyzer>, "the open step is saved as plain bytes");
+  const size_t bytes = sizeof(m::StepAnalyzer);
+  // Damped oscillations of many shapes, both step signs, noise, several bands.
+  uint64_t seed = 12345;
+  const auto uniform = [&] {
+    seed = seed * 6364136223846793005ull + 1442695040888963407ull;
+    return static_cast<double>(seed >> 11) / 9007199254740992.0;
+  };
+  int compared = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    const double D = (uniform() < 0.5 ? -1 : 1) * (0.1 + 5 * uniform());
+    const double zeta = 0.05 + 1.5 * uniform(), wn = 0.5 + 4 * uniform(), noise = 0.02 * uniform() * std::fabs(D);
+    const double band = 0.01 + 0.1 * uniform(), dt = 1e-3 * (1 + 9 * uniform()), T = 2 + 20 * uniform();
+    std::vector<double> t, d;
+    m::StepAnalyzer a(D, band);
+    for (double tt = 0; tt < T; tt += dt) {
+      const double wd = wn * std::sqrt(std::max(1e-6, 1 - zeta * zeta));
+      const double y = -D * std::exp(-zeta * wn * tt) * std::cos(wd * tt) + noise * (uniform() - 0.5);
+      t.push_back(tt), d.push_back(y);
+      a.Add(tt, y);
+    }
+    const m::StepResult ref = StoredWindowReference(t, d, D, band), got = a.Result();
+    ASSERT_EQ(got.overshoot_pct, ref.overshoot_pct) << trial;
+    ASSERT_EQ(got.rose, ref.rose) << trial;
+    ASSERT_EQ(got.rise_s, ref.rise_s) << trial;
+    ASSERT_EQ(got.settled, ref.settled) << trial;
+    ASSERT_EQ(got.settle_s, ref.settle_s) << trial;
+    compared += ref.rose + ref.settled;
+  }
+  EXPECT_GT(compared, 300);  // most trials rise and many settle: the branches are all exercised
+  EXPECT_LE(bytes, 128u);    // whatever the window's length
+}
+
+TEST(MetricsMath, TimesOnTheStepGrid) {
+  EXPECT_EQ(fathom::FormatDouble(7135 * 0.01), "71.35000000000001");  // what a plain product prints
+  EXPECT_EQ(fathom::FormatDouble(fathom::GridTime(7135, 0.01)), "71.35");
+  EXPECT_EQ(fathom::FormatDouble(fathom::GridTime(300, 0.001)), "0.3");
+  EXPECT_EQ(fathom::FormatDouble(fathom::GridTime(3, 0.1)), "0.3");
+  EXPECT_EQ(fathom::FormatDouble(fathom::GridTime(86400000, 0.001)), "86400");
+  EXPECT_EQ(fathom::FormatDouble(fathom::OnGrid(71.35000000000001, 0.01)), "71.35");
+  EXPECT_EQ(fathom::GridTime(5, 1.0 / 3.0), 5 * (1.0 / 3.0));  // not a short decimal: the plain product
+  EXPECT_EQ(fathom::FormatDouble(fathom::RoundDuration(0.1 + 0.2)), "0.3");
+  EXPECT_EQ(fathom::FormatDouble(fathom::RoundDuration(1.2345678)), "1.234568");
 }
 
 TEST(MetricsMath, ErrorStatsOfASine) {
@@ -300,6 +387,52 @@ void CheckSaturation(const std::string& policy, int expected_saturated) {
 TEST(MetricsWorld, ThrusterSaturationTime) {
   CheckSaturation("clip", 8);
   CheckSaturation("scale", 2);
+}
+
+// A reference that keeps moving after a jump (a sine, as a guidance plugin's
+// is) is no step response: no step metrics and not one warning, however many
+// jumps cross step_threshold; a held step in the same run is still analysed.
+TEST(MetricsWorld, MovingReferencesAreNoStepsAndMakeNoNoise) {
+  const std::string xml = R"(<world name="m"><physics step="0.01" duration="40"/>
+    <vehicle name="rov" model="@MODELS@/bluerov2_heavy/bluerov2_heavy.urdf"><pose xyz="0 0 5"/>
+      <plugin file="references"><step at="0" u="0" z="5"/><step at="5" z="6"/>
+        <sine var="yaw" amplitude="1" frequency="0.05"/></plugin>
+      <plugin file="pid" rate="10" dofs="z"><depth kp="200" kd="150"/></plugin>
+      <plugin file="hydrodynamics"/><plugin file="restoring"/>
+      <plugin file="metrics" refs="z yaw" step_threshold="0.001"/></vehicle></world>)";
+  ::testing::internal::CaptureStderr();
+  const MetricMap mm = RunMetrics(xml);
+  const std::string err = ::testing::internal::GetCapturedStderr();
+  // yaw changes by 2 pi 0.05 0.01 ~ 3.1e-3 rad per step at most: > step_threshold on most steps.
+  for (const auto& [k, v] : mm) EXPECT_EQ(k.find("_yaw_"), std::string::npos) << k;
+  EXPECT_EQ(mm.count("rms_err_yaw"), 1u);   // the tracking error still counts
+  EXPECT_EQ(mm.count("step1_z_overshoot_pct"), 1u);
+  EXPECT_EQ(mm.count("step2_z_overshoot_pct"), 0u);
+  EXPECT_EQ(err.find("yaw"), std::string::npos) << err;
+}
+
+// Steps that never rise nor settle: one warning line per variable and kind,
+// listing the steps with their times on the step grid (t=0.3, not 0.30000000000000004).
+TEST(MetricsWorld, UnfinishedStepsWarnOncePerVariableWithGridTimes) {
+  const std::string xml = R"(<world name="m"><physics step="0.01" duration="2"/>
+    <vehicle name="rov" model="@MODELS@/bluerov2_heavy/bluerov2_heavy.urdf"><pose xyz="0 0 5"/>
+      <plugin file="references"><step at="0" u="0"/><step at="0.3" u="0.5"/><step at="1.1" u="1"/></plugin>
+      <plugin file="metrics" refs="u"/></vehicle></world>)";
+  ::testing::internal::CaptureStderr();
+  const MetricMap mm = RunMetrics(xml);
+  const std::string err = ::testing::internal::GetCapturedStderr();
+  EXPECT_EQ(mm.count("step1_u_overshoot_pct"), 1u);
+  EXPECT_EQ(mm.count("step2_u_overshoot_pct"), 1u);
+  EXPECT_EQ(mm.count("step1_u_rise_s"), 0u);
+  const std::string rise = "metrics: u never reached 90 % of its step in step 1 (t=0.3 s), 2 (t=1.1 s); their "
+                           "step<j>_u_rise_s are not reported\n";
+  const std::string settle = "metrics: u did not settle within the band after step 1 (t=0.3 s), 2 (t=1.1 s); "
+                             "their step<j>_u_settle_s are not reported\n";
+  EXPECT_NE(err.find(rise), std::string::npos) << err;
+  EXPECT_NE(err.find(settle), std::string::npos) << err;
+  size_t lines = 0;
+  for (char c : err) lines += c == '\n';
+  EXPECT_EQ(lines, 2u) << err;
 }
 
 TEST(MetricsWorld, BadParametersNameTheKey) {
