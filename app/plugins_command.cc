@@ -17,7 +17,7 @@ int PluginsCommand(const std::vector<std::string>& argv) {
   const ParsedArgs a = ParseArgs(argv, options);
   if (a.Has("help")) {
     std::cout << "usage: fathom plugins [NAME]\n\nLists the plugins on the search path ($FATHOM_PLUGIN_PATH, then "
-                 "the build tree and the install prefix).\n";
+                 "fathom's own folder: the build tree's for a build-tree fathom, else its install prefix's).\n";
     return kExitOk;
   }
   const std::string only = a.positionals.empty() ? "" : a.positionals[0];

@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include <fathom/marine/names.h>
+#include <fathom/text.h>
 
 #include "app/exit_codes.h"
 #include "sim/atomic_file.h"
@@ -72,7 +73,7 @@ void WriteSummary(const std::string& dir, const Simulation& sim, const RunStats&
   j["seed"] = w.seed;
   j["physics_step"] = w.step;
   j["integrator"] = w.integrator == WorldSpec::Integrator::kRk4 ? "rk4" : "euler";
-  j["simulated_seconds"] = stats.sim_time;
+  j["simulated_seconds"] = GridTime(stats.steps, w.step);  // on the step grid: 71.35, not 71.35000000000001
   j["wall_seconds"] = stats.wall_time;
   j["physics_steps"] = stats.steps;
   j["real_time_factor"] = stats.wall_time > 0 ? stats.sim_time / stats.wall_time : 0.0;

@@ -20,6 +20,23 @@ Eigen::Vector3d InWater(Eigen::Vector3d eye, double seabed) {
   eye.z() = std::clamp(eye.z(), 0.15, std::max(0.15, seabed - 0.15));
   return eye;
 }
+
+// A vehicle at the surface: its bounding sphere reaches above the water.
+bool AtSurface(const CameraTarget& target) { return target.position.z() < target.radius; }
+
+// The eye of a chase or orbit camera at `dir` (horizontal unit vector) from the
+// vehicle. Under water it is 16 degrees above the vehicle and kept between the
+// surface and the seabed; over a surface vehicle it rises into the air, 30
+// degrees above it, to see the deck, the surface from above and the waterline
+// on the hull (never within 0.1 m of the surface, where the water plane would
+// cut the picture in two).
+Eigen::Vector3d FollowEye(const Eigen::Vector3d& vehicle, const Eigen::Vector3d& dir, double d, bool at_surface,
+                          double seabed) {
+  if (!at_surface) return InWater(vehicle + 0.96 * d * dir + 0.28 * d * kUpNed, seabed);
+  Eigen::Vector3d eye = vehicle + 0.87 * d * dir + 0.5 * d * kUpNed;
+  eye.z() = std::min(eye.z(), -0.1);
+  return eye;
+}
 }  // namespace
 
 bool Camera::Project(const Eigen::Vector3d& p, Eigen::Vector2d* pixel) const {
@@ -110,7 +127,7 @@ Camera CameraRig::Update(const CameraTarget& target, double t, int width, int he
         smooth_yaw_ = Wrap(smooth_yaw_ + a * Wrap(target.yaw - smooth_yaw_));
       }
       const Eigen::Vector3d back(std::cos(smooth_yaw_), std::sin(smooth_yaw_), 0.0);
-      cam.eye = InWater(smooth_pos_ - 0.96 * d * back + 0.28 * d * kUpNed, seabed_);
+      cam.eye = FollowEye(smooth_pos_, -back, d, AtSurface(target), seabed_);
       cam.view = LookAt(cam.eye, target.position, kUpNed);
       cam.proj = Perspective(settings_.fov, aspect, near, far);
       break;
@@ -119,7 +136,7 @@ Camera CameraRig::Update(const CameraTarget& target, double t, int width, int he
       // Circles the vehicle once every 40 s of simulated time, 16 degrees above it.
       const double a = 2 * kPi * t / 40.0;
       const Eigen::Vector3d around(std::cos(a), std::sin(a), 0.0);
-      cam.eye = InWater(target.position + 0.96 * d * around + 0.28 * d * kUpNed, seabed_);
+      cam.eye = FollowEye(target.position, around, d, AtSurface(target), seabed_);
       cam.view = LookAt(cam.eye, target.position, kUpNed);
       cam.proj = Perspective(settings_.fov, aspect, near, far);
       break;

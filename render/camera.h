@@ -45,7 +45,8 @@ struct CameraSettings {
   Eigen::Vector3d xyz = Eigen::Vector3d::Zero();      // fixed: eye, NED m
   Eigen::Vector3d look_at = Eigen::Vector3d::Zero();  // fixed: target, NED m
   double fov = 60.0 * 3.14159265358979323846 / 180.0;  // vertical field of view, rad (perspective cameras)
-  double distance = 0.0;       // chase, orbit: eye-to-vehicle distance, m; 0 = 4.2 x the vehicle's radius (>= 1.2 m)
+  double distance = 0.0;       // chase, orbit: eye-to-vehicle distance, m; 0 = from the vehicle's size:
+                               // 4.2 x its bounding radius (>= 1.2 m), so it fills about 40 % of the height
 };
 
 // What a camera follows at one frame.
@@ -61,8 +62,11 @@ struct CameraTarget {
 // accumulates (top view extent). Frames must come in increasing time.
 class CameraRig {
  public:
-  // seabed: depth of the seabed (m, NED z); chase/orbit eyes stay between the
-  // surface and the seabed.
+  // seabed: depth of the seabed (m, NED z). Chase and orbit eyes stay between
+  // the surface and the seabed, 16 degrees above the vehicle, while it is
+  // submerged; over a vehicle at the surface (its bounding sphere reaches above
+  // the water: z < radius) they rise into the air, 30 degrees above it, at
+  // least 0.1 m over the surface, to show its deck and waterline.
   CameraRig(const CameraSettings& settings, double seabed);
   Camera Update(const CameraTarget& target, double t, int width, int height);
   const CameraSettings& settings() const { return settings_; }

@@ -127,22 +127,25 @@ class Writer {
 
 void TopView(Writer& w, const std::vector<LogTable>& runs) {
   PlotPanel p;
-  p.title = "top view";
   p.x_label = "y (East), m";
   p.y_label = "x (North), m";
   p.equal_aspect = true;
+  bool any_path = false;
   for (size_t k = 0; k < runs.size(); ++k) {
     const std::vector<double>* x = runs[k].Find("x");
     const std::vector<double>* y = runs[k].Find("y");
     if (!x || !y) continue;
     const std::vector<double>* px = runs[k].Find("path_ref_x");
     const std::vector<double>* py = runs[k].Find("path_ref_y");
+    // The paths are drawn grey under the trajectories, one legend entry: the
+    // runs of one comparison follow the same path, each trace as far as it got.
     if (px && py) {
       // Dashed, under the trajectories; grey when one run is drawn.
       PlotSeries s;
-      s.label = w.Label(k, "path");
+      s.label = any_path ? "" : "path";
+      any_path = true;
       s.x = *py, s.y = *px;
-      s.rgb = runs.size() == 1 ? kPathGrey : RunColour(k);
+      s.rgb = kPathGrey;
       s.dashed = true;
       s.width_px = 1.2;
       p.series.insert(p.series.begin(), std::move(s));

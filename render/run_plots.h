@@ -5,10 +5,11 @@
 // From a vehicle's log (the columns of `fathom run`'s <vehicle>.csv) it draws,
 // each only when its columns are there:
 //   <v>_top.png        top view: North (x) up, East (y) to the right, equal
-//                      scale, the trajectory of each run and, dashed, the path
-//                      its guidance plugin followed (path_ref_x, path_ref_y:
+//                      scale, the trajectory of each run and, dashed grey, the
+//                      path its guidance plugin followed (path_ref_x, path_ref_y:
 //                      the reference point on the path, logged by los, aguiar
-//                      and romulo), a dot at the start
+//                      and romulo, so the trace goes as far as the run got), a
+//                      dot at the start
 //   <v>_states.png     the states that have a reference column (ref_<var>, or
 //                      the guidance plugin's g_ref_<var>), and z, yaw, u, v, r
 //                      when no reference exists: each against its reference

@@ -10,8 +10,11 @@ namespace fathom::render {
 
 namespace {
 
-std::string Vertex(const char* body) { return std::string("#version 330 core\n") + shaders::kWaterGlsl + body; }
+std::string Vertex(const char* body) {
+  return std::string("#version 330 core\n") + shaders::kWaterGlsl + shaders::kSkyGlsl + body;
+}
 std::string Fogged(const char* body) { return std::string(shaders::kFogFsHeader) + body; }
+std::string WithSky(const char* body) { return std::string(shaders::kFogFsHeader) + shaders::kSkyGlsl + body; }
 
 Eigen::Matrix4f ToF(const Eigen::Matrix4d& m) { return m.cast<float>(); }
 Eigen::Vector3f ToF(const Eigen::Vector3d& v) { return v.cast<float>(); }
@@ -171,6 +174,7 @@ Scene::Scene(const SceneSettings& settings, std::vector<TriangleMesh> vehicles, 
   mesh_prog_ = GlProgram("mesh", Vertex(shaders::kMeshVs), Fogged(shaders::kMeshFs));
   seabed_prog_ = GlProgram("seabed", Vertex(shaders::kSeabedVs), Fogged(shaders::kSeabedFs));
   surface_prog_ = GlProgram("surface", Vertex(shaders::kSurfaceVs), Fogged(shaders::kSurfaceFs));
+  surface_above_prog_ = GlProgram("surface_above", Vertex(shaders::kSurfaceVs), WithSky(shaders::kSurfaceAboveFs));
   background_prog_ = GlProgram("background", Vertex(shaders::kBackgroundVs), shaders::kColorFs);
   line_prog_ = GlProgram("line", Vertex(shaders::kLineVs), Fogged(shaders::kLineFs), shaders::kLineGs);
   for (const TriangleMesh& m : meshes_) {
@@ -253,7 +257,8 @@ void Scene::Draw(const Camera& cam, const FrameContent& frame) {
   gl::ActiveTexture(GL_TEXTURE0);
   gl::BindTexture(GL_TEXTURE_2D, sand_);
   plane_.Draw(GL_TRIANGLES);
-  if (!cam.orthographic) {
+  const bool above = !cam.orthographic && cam.eye.z() < 0.0;  // a camera in the air: the surface comes last
+  if (!cam.orthographic && !above) {
     SetWater(surface_prog_, cam, frame.t);
     surface_prog_.Set("u_center",
                       Eigen::Vector3f(static_cast<float>(cam.eye.x()), static_cast<float>(cam.eye.y()), 0.0f));
@@ -269,6 +274,18 @@ void Scene::Draw(const Camera& cam, const FrameContent& frame) {
 
   DrawLines(cam, frame);
   DrawVehicles(cam, frame, true);
+  if (above) {
+    // The surface seen from the air, translucent over whatever is below it.
+    gl::Enable(GL_BLEND);
+    gl::BlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+    gl::DepthMask(GL_FALSE);
+    SetWater(surface_above_prog_, cam, frame.t);
+    surface_above_prog_.Set("u_center",
+                            Eigen::Vector3f(static_cast<float>(cam.eye.x()), static_cast<float>(cam.eye.y()), 0.0f));
+    plane_.Draw(GL_TRIANGLES);
+    gl::DepthMask(GL_TRUE);
+    gl::Disable(GL_BLEND);
+  }
   if (overlay_) overlay_->Draw(frame.overlay, width_, height_);
   gl::Check("drawing the frame");
 }

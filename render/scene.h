@@ -69,7 +69,7 @@ class Scene {
   TextOverlay* overlay_;
   std::vector<TriangleMesh> meshes_;
   std::unique_ptr<Framebuffer> fb_;
-  GlProgram mesh_prog_, seabed_prog_, surface_prog_, background_prog_, line_prog_;
+  GlProgram mesh_prog_, seabed_prog_, surface_prog_, surface_above_prog_, background_prog_, line_prog_;
   std::vector<std::unique_ptr<GlVertexArray>> opaque_, transparent_;
   GlVertexArray plane_, background_, lines_, marker_;
   GLuint sand_ = 0;

@@ -7,6 +7,13 @@
 //   seen through water:  c = c_obj * T + c_w(dir) * (1 - T),  T = exp(-fog * d * (1.6, 1.0, 0.85))
 //                        (d: eye-to-point distance; fog = 3 / visibility)
 //   plan view (ortho):   no distance fog; T = exp(-column * z) for the water column above.
+//   eye above the water (a camera over a surface vehicle): the air is clear, so
+//                        d is only the part of the eye-to-point ray below the
+//                        surface, d = |p - eye| z_p / (z_p - z_eye) for z_p > 0, 0
+//                        above it; the sky (kSkyGlsl) is the background of rays
+//                        going up, and the surface is drawn last, translucent
+//                        (kSurfaceAboveFs), over what lies under it: the
+//                        waterline shows on a hull.
 // T and the added water colour are computed per vertex (llvmpipe shades every
 // pixel on the CPU: per-pixel exp() over a 1280x720 frame costs more than the
 // rest of the frame); the seabed and surface are meshed finely near the eye for that.
@@ -32,9 +39,18 @@ vec3 WaterColor(vec3 dir) { return u_water_eye * (0.55 + 0.6 * smoothstep(-0.6, 
 void Water(vec3 pos, out vec3 transmit, out vec3 add) {
   vec3 d = pos - u_eye;
   float dist = length(d);
+  if (u_eye.z < 0.0) dist = pos.z > 0.0 ? dist * pos.z / max(pos.z - u_eye.z, 1e-6) : 0.0;  // wet part only
   transmit = exp(-(u_fog * dist + u_column * max(pos.z, 0.0)) * vec3(1.6, 1.0, 0.85));
   vec3 water = u_fog > 0.0 ? WaterColor(d / max(dist, 1e-6)) : u_water * LightAt(pos.z) * 0.8;
   add = water * (1.0 - transmit);
+}
+)";
+
+// The sky seen from above the water: pale at the horizon, blue overhead.
+inline const char* kSkyGlsl = R"(
+vec3 SkyColor(vec3 dir) {
+  float up = clamp(-dir.z, 0.0, 1.0);
+  return mix(vec3(0.86, 0.91, 0.96), vec3(0.36, 0.56, 0.84), pow(up, 0.6));
 }
 )";
 
@@ -148,6 +164,31 @@ void main() {
 }
 )";
 
+// The surface from above: the water's colour, the sky reflected by Fresnel's
+// law (Schlick, n = 1.33) on gentle moving ripples, and a haze towards the
+// horizon. Translucent (alpha = what is reflected, at least 0.55), so a hull
+// under the surface shows through it, tinted, and its waterline is visible.
+inline const char* kSurfaceAboveFs = R"(
+in vec3 v_pos;
+uniform vec3 u_eye;
+uniform vec3 u_water;
+uniform float u_time;
+void main() {
+  vec3 d = v_pos - u_eye;
+  float dist = length(d);
+  vec3 dir = d / max(dist, 1e-6);
+  vec3 n = normalize(vec3(0.04 * sin(v_pos.x * 2.3 + u_time * 1.4), 0.04 * sin(v_pos.y * 1.9 - u_time * 1.2), -1.0));
+  float c = clamp(-dot(dir, n), 0.0, 1.0);
+  float fresnel = 0.02 + 0.98 * pow(1.0 - c, 5.0);
+  vec3 refl = SkyColor(reflect(dir, n));
+  vec3 deep = u_water * 0.55;
+  vec3 col = mix(deep, refl, fresnel);
+  float haze = 1.0 - exp(-dist / 250.0);
+  col = mix(col, SkyColor(vec3(dir.xy, -0.02)), haze);
+  o_color = vec4(col, max(0.55, fresnel) + (1.0 - max(0.55, fresnel)) * haze);
+}
+)";
+
 inline const char* kColorFs = R"(#version 330 core
 in vec3 v_color;
 out vec4 o_color;
@@ -165,6 +206,7 @@ void main() {
   vec4 b = u_inv_viewproj * vec4(a_ndc, 1.0, 1.0);
   vec3 dir = normalize(b.xyz / b.w - a.xyz / a.w);
   v_color = u_fog > 0.0 ? WaterColor(dir) : u_water * 0.5;
+  if (u_eye.z < 0.0) v_color = dir.z < 0.0 ? SkyColor(dir) : u_water * 0.55;  // above the water
   gl_Position = vec4(a_ndc, 1.0, 1.0);
 }
 )";

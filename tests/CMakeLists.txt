@@ -89,6 +89,12 @@ add_test(NAME example_plugin_out_of_tree
   COMMAND ${CMAKE_COMMAND} -E env FATHOM_BUILD=${CMAKE_BINARY_DIR} SRC=${CMAKE_SOURCE_DIR}
           CMAKE=${CMAKE_COMMAND} bash ${CMAKE_SOURCE_DIR}/tests/integration/example_plugin_test.sh)
 set_tests_properties(example_plugin_out_of_tree PROPERTIES TIMEOUT 600)
+# An installed fathom stands alone: a moved copy of the prefix runs the installed worlds, resolves
+# models by name, and (strace) opens nothing in the source or build tree.
+add_test(NAME install_tree_standalone
+  COMMAND ${CMAKE_COMMAND} -E env FATHOM_BUILD=${CMAKE_BINARY_DIR} SRC=${CMAKE_SOURCE_DIR}
+          CMAKE=${CMAKE_COMMAND} bash ${CMAKE_SOURCE_DIR}/tests/integration/install_tree_test.sh)
+set_tests_properties(install_tree_standalone PROPERTIES TIMEOUT 600)
 
 # Every thesis experiment world loads and runs (2 simulated seconds each).
 add_test(NAME thesis_worlds

@@ -21,7 +21,7 @@
 //   sat_time_any              time at least one was (s)
 //   max_alloc_err_X .. (S)    max |T_S f - tau_S| per row: X Y Z in N, K M N in N m
 //                             (one per DOF: forces and moments are not compared)
-// Warning (Finish): when a row's max_alloc_err exceeds 1 % of what the
+// Warning (Finish): when a row's max_alloc_err exceeds 5 % of what the
 // thrusters can produce on that row alone, one line per allocator naming each
 // such DOF with its unit, the largest wrench commanded there and the range the
 // thrusters give (sum over thrusters of T_ri times min or max thrust): the
@@ -202,7 +202,7 @@ class AllocationRecord {
       const size_t row = static_cast<size_t>(rows_[r]);
       host.Metric(std::string("max_alloc_err_") + marine::RowNames()[row], max_err_[r]);
       const double span = cap_hi_[r] - cap_lo_[r];
-      if (!(max_err_[r] > 0.01 * span)) continue;
+      if (!(max_err_[r] > 0.05 * span)) continue;
       const std::string unit = row < 3 ? " N" : " N m";
       short_of += std::string(short_of.empty() ? "" : "; ") + marine::RowNames()[row] + " up to " +
                   Fixed(max_err_[r]) + unit + " short (commanded up to " + Fixed(max_tau_[r]) + unit +

@@ -123,8 +123,10 @@ class GuidanceIo {
     host.Metric("max_abs_cte_after_approach", metrics_.max_abs_cte_after_approach());
     host.Metric("rms_cte_after_approach", metrics_.rms_cte_after_approach());
     host.Metric("mean_abs_cte", metrics_.mean_abs_cte());
-    host.Metric("approach_time", metrics_.approach_time());
-    host.Metric("completion_time", metrics_.completion_time());
+    // Times of physics steps, printed on the step grid (71.35, not 71.35000000000001).
+    const double dt = host.world().step;
+    host.Metric("approach_time", OnGrid(metrics_.approach_time(), dt));
+    host.Metric("completion_time", OnGrid(metrics_.completion_time(), dt));
     host.Metric("path_completed", metrics_.path_completed());
     host.Metric("section_switches", tracker_.switches());
   }

@@ -32,6 +32,9 @@ class Metrics {
         Param("band", "double", "0.05", "", "settling band, fraction of the step size, in (0, 1)"),
         Param("step_threshold", "double", "0.01", "SI",
               "smallest jump of ref between two physics steps that counts as a step"),
+        Param("min_hold", "double", "1", "s",
+              "a step needs this long since the previous jump of its variable and before the next one; "
+              "jumps closer together are a moving reference, not analysed as steps"),
     };
   }
 
@@ -45,6 +48,9 @@ class Metrics {
     params.Check(band_ > 0.0 && band_ < 1.0, "band", "a fraction in (0, 1)");
     threshold_ = params.Double("step_threshold", 0.01);
     params.Check(threshold_ > 0.0, "step_threshold", "a number > 0");
+    const double min_hold = params.Double("min_hold", 1.0);
+    params.Check(min_hold >= 0.0 && min_hold < 1e9, "min_hold", "a time >= 0 s");
+    min_hold_steps_ = static_cast<uint64_t>(std::ceil(min_hold / dt_ - 1e-9));
     const std::string refs = params.String("refs", "auto");
     auto_ = refs == "auto";
     if (!auto_) {
@@ -102,9 +108,15 @@ class Metrics {
         if (v.has_prev) {
           const double jump = IsAngle(i) ? m::WrapAngle(ref - v.prev_ref) : ref - v.prev_ref;
           if (std::fabs(jump) > threshold_) {
+            // Jumps closer together than min_hold: a reference that keeps moving
+            // (a guidance plugin's, updated at its rate), not steps.
+            const bool crowded = v.jumped && info.step - v.last_jump_k < min_hold_steps_;
+            if (crowded) v.moved = true;
             CloseStep(&v);
+            v.jumped = true;
+            v.last_jump_k = info.step;
             v.open = true;
-            v.moved = false;
+            v.moved = crowded;
             v.step_t0 = t;
             v.step_k0 = info.step;
             v.step_ref = ref;
@@ -187,22 +199,24 @@ class Metrics {
     m::ErrorStats stats;
     bool has_prev = false;
     double prev_ref = 0.0;
-    bool open = false, moved = false;
+    bool open = false, moved = false, jumped = false;
     double step_t0 = 0.0, step_ref = 0.0;
-    uint64_t step_k0 = 0;
+    uint64_t step_k0 = 0, last_jump_k = 0;
     m::StepAnalyzer step;  // the open step, in constant memory
     std::vector<m::StepResult> results;  // one per step whose reference held
     std::vector<uint64_t> step_steps;    // the physics step each of them started at
     // All but `tracked` (configured) changes during the run.
     template <class S>
     void State(S& s) {
-      s(active, err, stats, has_prev, prev_ref, open, moved, step_t0, step_ref, step_k0, step, results, step_steps);
+      s(active, err, stats, has_prev, prev_ref, open, moved, jumped, step_t0, step_ref, step_k0, last_jump_k, step,
+        results, step_steps);
     }
   };
 
-  // A step whose reference moved before the next jump (a guidance plugin's
-  // continuously changing reference) is dropped without a word: rise and
-  // settling times mean nothing there, and the tracking errors cover it.
+  // A step whose reference moved before the next jump, or whose jumps came
+  // closer together than min_hold (a guidance plugin's continuously changing
+  // reference), is dropped without a word: rise and settling times mean
+  // nothing there, and the tracking errors cover it.
   void CloseStep(Var* v) {
     if (!v->open) return;
     if (!v->moved && v->step.samples() > 0) {
@@ -214,6 +228,7 @@ class Metrics {
 
   double duration_ = 0.0, dt_ = 0.001, period_ = 0.001;  // run length, physics step, update period (s)
   double from_ = 0.0, band_ = 0.05, threshold_ = 0.01;
+  uint64_t min_hold_steps_ = 1000;
   bool auto_ = true;
   std::array<Var, 12> vars_;
   const double* state_ = nullptr;

@@ -34,9 +34,12 @@
 //                     the window's end) is not reported; the plugin warns instead,
 //                     one line per variable listing those steps.
 //                     A step whose reference does not hold after its jump (it
-//                     changes by more than 1e-9 (1 + |ref|) before the next jump:
-//                     a guidance plugin's moving reference) is not a step
-//                     response: it is skipped, unnumbered and silently.
+//                     changes by more than 1e-9 (1 + |ref|) before the next
+//                     jump), or that comes less than min_hold after the
+//                     previous jump of its variable or less than min_hold before
+//                     the next (a guidance plugin's moving reference, updated at
+//                     its rate), is not a step response: it is skipped,
+//                     unnumbered and silently.
 //                     The window is analysed as it arrives (StepAnalyzer): the
 //                     plugin's memory does not grow with the length of a step.
 //   times             step start times in messages are on the physics-step grid
@@ -71,6 +74,8 @@
 //   band            double  0.05           settling band, fraction of |D|, (0, 1)
 //   step_threshold  double  0.01     SI    smallest jump of ref between two steps
 //                                          that counts as a step (> 0)
+//   min_hold        double  1        s     least time between two jumps of a
+//                                          variable for either to be a step (>= 0)
 //
 //   <plugin file="metrics" refs="u yaw" from="2" band="0.02"/>
 #ifndef FATHOM_PLUGINS_METRICS_RUN_METRICS_H_

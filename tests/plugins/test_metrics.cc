@@ -1,6 +1,7 @@
 // metrics plugin: the pure step/error/saturation math on synthetic signals with
 // analytic answers, and whole runs through the world fixture.
 #include <fathom/marine/channel_stats.h>
+#include <fathom/plugin.hpp>
 #include <fathom/text.h>
 #include <gtest/gtest.h>
 
@@ -412,21 +413,25 @@ TEST(MetricsWorld, MovingReferencesAreNoStepsAndMakeNoNoise) {
 }
 
 // Steps that never rise nor settle: one warning line per variable and kind,
-// listing the steps with their times on the step grid (t=0.3, not 0.30000000000000004).
+// listing the steps with their times on the step grid (t=0.3, not
+// 0.30000000000000004; 1.35, not 1.3500000000000001). The steps are 1.05 s
+// apart, more than min_hold (1 s); two more jumps 0.05 s apart (a moving reference) count as none.
 TEST(MetricsWorld, UnfinishedStepsWarnOncePerVariableWithGridTimes) {
-  const std::string xml = R"(<world name="m"><physics step="0.01" duration="2"/>
+  const std::string xml = R"(<world name="m"><physics step="0.01" duration="3"/>
     <vehicle name="rov" model="@MODELS@/bluerov2_heavy/bluerov2_heavy.urdf"><pose xyz="0 0 5"/>
-      <plugin file="references"><step at="0" u="0"/><step at="0.3" u="0.5"/><step at="1.1" u="1"/></plugin>
+      <plugin file="references"><step at="0" u="0"/><step at="0.3" u="0.5"/><step at="1.35" u="1"/>
+        <step at="2.5" u="2"/><step at="2.55" u="3"/></plugin>
       <plugin file="metrics" refs="u"/></vehicle></world>)";
   ::testing::internal::CaptureStderr();
   const MetricMap mm = RunMetrics(xml);
   const std::string err = ::testing::internal::GetCapturedStderr();
   EXPECT_EQ(mm.count("step1_u_overshoot_pct"), 1u);
   EXPECT_EQ(mm.count("step2_u_overshoot_pct"), 1u);
+  EXPECT_EQ(mm.count("step3_u_overshoot_pct"), 0u);  // 2.5 and 2.55: 0.05 s apart, a moving reference
   EXPECT_EQ(mm.count("step1_u_rise_s"), 0u);
-  const std::string rise = "metrics: u never reached 90 % of its step in step 1 (t=0.3 s), 2 (t=1.1 s); their "
+  const std::string rise = "metrics: u never reached 90 % of its step in step 1 (t=0.3 s), 2 (t=1.35 s); their "
                            "step<j>_u_rise_s are not reported\n";
-  const std::string settle = "metrics: u did not settle within the band after step 1 (t=0.3 s), 2 (t=1.1 s); "
+  const std::string settle = "metrics: u did not settle within the band after step 1 (t=0.3 s), 2 (t=1.35 s); "
                              "their step<j>_u_settle_s are not reported\n";
   EXPECT_NE(err.find(rise), std::string::npos) << err;
   EXPECT_NE(err.find(settle), std::string::npos) << err;

@@ -167,6 +167,21 @@ TEST(RenderCli, DefaultVideoWithoutFfmpegSaysSoAndNoVideoIsSilent) {
   EXPECT_NE(r.err.find("--video and --no-video exclude each other"), std::string::npos) << r.err;
 }
 
+// summary.json prints the simulated time on the step grid (7135 steps of
+// 0.01 s: 71.35), while the CSV keeps the exact double of the log's t.
+TEST(RenderCli, SummaryTimesAreOnTheStepGridTheCsvKeepsExactDoubles) {
+  const std::string out = testing::TempDir("run_grid") + "/run";
+  const Result r = Fathom("run " + kWorld + " --out " + out + " --duration 71.35 --set physics.step=0.01 --quiet");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string summary = Slurp(out + "/summary.json");
+  EXPECT_NE(summary.find("\"simulated_seconds\": 71.35,"), std::string::npos) << summary;
+  const std::string csv = Slurp(out + "/rov.csv");
+  const size_t last = csv.rfind('\n', csv.size() - 2);
+  ASSERT_NE(last, std::string::npos);
+  const std::string t_last = csv.substr(last + 1, csv.find(',', last) - last - 1);
+  EXPECT_EQ(std::stod(t_last), 7135 * 0.01) << t_last;  // the exact product, bit for bit
+}
+
 TEST(RenderCli, MissingMeshIsExitCode2NamingTheFile) {
   const std::string dir = testing::TempDir("render_cli_mesh");
   std::ofstream(dir + "/v.urdf") << R"(<robot name="v"><link name="base_link">
