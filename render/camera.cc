@@ -26,14 +26,14 @@ bool AtSurface(const CameraTarget& target) { return target.position.z() < target
 
 // The eye of a chase or orbit camera at `dir` (horizontal unit vector) from the
 // vehicle. Under water it is 16 degrees above the vehicle and kept between the
-// surface and the seabed; over a surface vehicle it rises into the air, 30
+// surface and the seabed; over a surface vehicle it rises into the air, 23
 // degrees above it, to see the deck, the surface from above and the waterline
 // on the hull (never within 0.1 m of the surface, where the water plane would
 // cut the picture in two).
 Eigen::Vector3d FollowEye(const Eigen::Vector3d& vehicle, const Eigen::Vector3d& dir, double d, bool at_surface,
                           double seabed) {
   if (!at_surface) return InWater(vehicle + 0.96 * d * dir + 0.28 * d * kUpNed, seabed);
-  Eigen::Vector3d eye = vehicle + 0.87 * d * dir + 0.5 * d * kUpNed;
+  Eigen::Vector3d eye = vehicle + 0.92 * d * dir + 0.4 * d * kUpNed;
   eye.z() = std::min(eye.z(), -0.1);
   return eye;
 }

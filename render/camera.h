@@ -65,7 +65,7 @@ class CameraRig {
   // seabed: depth of the seabed (m, NED z). Chase and orbit eyes stay between
   // the surface and the seabed, 16 degrees above the vehicle, while it is
   // submerged; over a vehicle at the surface (its bounding sphere reaches above
-  // the water: z < radius) they rise into the air, 30 degrees above it, at
+  // the water: z < radius) they rise into the air, 23 degrees above it, at
   // least 0.1 m over the surface, to show its deck and waterline.
   CameraRig(const CameraSettings& settings, double seabed);
   Camera Update(const CameraTarget& target, double t, int width, int height);

@@ -177,7 +177,8 @@ void main() {
   vec3 d = v_pos - u_eye;
   float dist = length(d);
   vec3 dir = d / max(dist, 1e-6);
-  vec3 n = normalize(vec3(0.04 * sin(v_pos.x * 2.3 + u_time * 1.4), 0.04 * sin(v_pos.y * 1.9 - u_time * 1.2), -1.0));
+  float a = 0.05 / (1.0 + dist / 6.0);  // ripples fade with distance (no moire at the horizon)
+  vec3 n = normalize(vec3(a * sin(v_pos.x * 2.3 + u_time * 1.4), a * sin(v_pos.y * 1.9 - u_time * 1.2), -1.0));
   float c = clamp(-dot(dir, n), 0.0, 1.0);
   float fresnel = 0.02 + 0.98 * pow(1.0 - c, 5.0);
   vec3 refl = SkyColor(reflect(dir, n));

@@ -152,6 +152,39 @@ TEST(Camera, EyesStayUnderTheSurfaceAndAboveTheSeabed) {
   EXPECT_NEAR(orbit.Update(t, 0, 64, 64).eye.z(), 4.85, 1e-12);
 }
 
+// Over a vehicle at the surface (bounding sphere above the water) chase and
+// orbit rise into the air, 0.92 d back and 0.4 d up, never within 0.1 m of
+// the surface, still looking at the vehicle.
+TEST(Camera, OverASurfaceVehicleTheEyeRisesIntoTheAir) {
+  CameraSettings s;
+  s.distance = 3.0;
+  CameraRig rig(s, 10.0);
+  CameraTarget t;
+  t.position = Eigen::Vector3d(4, -2, 0.1);
+  t.radius = 0.5;  // reaches 0.4 m above the water
+  t.yaw = 0.0;     // heading north
+  const Camera c = rig.Update(t, 0.0, 1280, 720);
+  EXPECT_NEAR(c.eye.x(), 4.0 - 0.92 * 3.0, 1e-12);
+  EXPECT_NEAR(c.eye.y(), -2.0, 1e-12);
+  EXPECT_NEAR(c.eye.z(), 0.1 - 0.4 * 3.0, 1e-12);  // -1.1: 1.1 m above the water
+  const Eigen::Vector2d px = Px(c, t.position);
+  EXPECT_NEAR(px.x(), 640.0, 1e-6);
+  EXPECT_NEAR(px.y(), 360.0, 1e-6);
+  // Close to the surface the eye stays 0.1 m above it.
+  CameraSettings near = s;
+  near.distance = 0.3;
+  CameraRig low(near, 10.0);
+  EXPECT_NEAR(low.Update(t, 0.0, 64, 64).eye.z(), -0.1, 1e-12);
+  // Orbit too; a submerged vehicle (z = radius) keeps the underwater eye.
+  CameraSettings o = s;
+  o.type = CameraType::kOrbit;
+  CameraRig orbit(o, 10.0);
+  EXPECT_LT(orbit.Update(t, 0.0, 64, 64).eye.z(), -1.0);
+  t.position.z() = 0.5;
+  CameraRig under(s, 10.0);
+  EXPECT_NEAR(under.Update(t, 0.0, 64, 64).eye.z(), 0.15, 1e-12);
+}
+
 TEST(Camera, OrbitCirclesOnceEvery40Seconds) {
   CameraSettings s;
   s.type = CameraType::kOrbit;

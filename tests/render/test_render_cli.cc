@@ -182,6 +182,45 @@ TEST(RenderCli, SummaryTimesAreOnTheStepGridTheCsvKeepsExactDoubles) {
   EXPECT_EQ(std::stod(t_last), 7135 * 0.01) << t_last;  // the exact product, bit for bit
 }
 
+// MEDUSA floating at its waterline, seen by the chase camera: the camera is in
+// the air, the top of the picture is sky (bright, blue above red), the water
+// below the horizon is darker; the same vehicle at 3 m depth is seen from
+// under water, with no sky.
+TEST(RenderCli, ASurfaceVehicleIsSeenFromAboveTheWater) {
+  const std::string dir = testing::TempDir("render_surface");
+  const auto world = [&](double z) {
+    const std::string f = dir + "/float" + std::to_string(static_cast<int>(z * 10)) + ".world";
+    std::ofstream(f) << "<world name=\"float\"><physics step=\"0.001\" duration=\"1\"/>"
+                     << "<vehicle name=\"medusa\" model=\"" << testing::SourceDir()
+                     << "/models/medusa/medusa.urdf\"><pose xyz=\"0 0 " << z << "\"/>"
+                     << "<plugin file=\"hydrodynamics\"/><plugin file=\"restoring\"/></vehicle></world>";
+    return f;
+  };
+  const auto mean_row = [](const std::vector<uint8_t>& rgb, int w, int row, double out[3]) {
+    out[0] = out[1] = out[2] = 0;
+    for (int x = 0; x < w; ++x)
+      for (int k = 0; k < 3; ++k) out[k] += rgb[(static_cast<size_t>(row) * w + x) * 3 + k] / static_cast<double>(w);
+  };
+  for (const double z : {0.1, 3.0}) {
+    const std::string out = dir + "/run" + std::to_string(static_cast<int>(z * 10));
+    const Result r = Fathom("render " + world(z) + " --out " + out + " --fps 2 --size 320x180 --no-video --quiet");
+    ASSERT_EQ(r.code, 0) << r.err;
+    int w = 0, h = 0;
+    const std::vector<uint8_t> rgb = render::ReadPngRgb(out + "/frames/frame_00001.png", &w, &h);
+    double top[3], bottom[3];
+    mean_row(rgb, w, 2, top);
+    mean_row(rgb, w, h - 3, bottom);
+    if (z < 1) {
+      EXPECT_GT(top[0], 150) << "sky red";  // a pale sky: bright in every channel
+      EXPECT_GT(top[2], 200) << "sky blue";
+      EXPECT_GT(top[2], top[0]) << "blue above red";
+      EXPECT_LT(bottom[0], 0.5 * top[0]) << "the water is darker than the sky";
+    } else {
+      EXPECT_LT(top[0], 100) << "under water: no sky";
+    }
+  }
+}
+
 TEST(RenderCli, MissingMeshIsExitCode2NamingTheFile) {
   const std::string dir = testing::TempDir("render_cli_mesh");
   std::ofstream(dir + "/v.urdf") << R"(<robot name="v"><link name="base_link">
