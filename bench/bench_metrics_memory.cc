@@ -45,12 +45,12 @@ void BM_Metrics24hMission(benchmark::State& state) {
     fathom::Simulation sim(fathom::LoadWorldString(xml, "day.world", {}), &loader);
     double state_1h = 0, state_6h = 0, state_24h = 0, rss_1h = 0, rss_6h = 0, rss_24h = 0;
     const uint64_t per_hour = 36000;  // steps of 0.1 s
+    // The last checkpoint is the step before the end (the step is still open; the run's end closes it).
     for (uint64_t k = 1; sim.Step(); ++k) {
       if (k == per_hour) state_1h = static_cast<double>(sim.SaveState().size()), rss_1h = ResidentKb();
       if (k == 6 * per_hour) state_6h = static_cast<double>(sim.SaveState().size()), rss_6h = ResidentKb();
+      if (k == 24 * per_hour) state_24h = static_cast<double>(sim.SaveState().size()), rss_24h = ResidentKb();
     }
-    state_24h = static_cast<double>(sim.SaveState().size());
-    rss_24h = ResidentKb();
     state.counters["state_B_1h"] = state_1h;
     state.counters["state_B_6h"] = state_6h;
     state.counters["state_B_24h"] = state_24h;
