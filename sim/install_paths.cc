@@ -87,27 +87,29 @@ std::vector<std::string> PathListFromEnv(const char* variable) {
   return out;
 }
 
-std::vector<std::string> OwnPluginDirs() {
-  std::vector<std::string> out;
+namespace {
+// fathom's own folder of one kind: the build or source tree's for a build-tree
+// binary, else <own prefix>/<reldir>, then <configured prefix>/<reldir>.
+void AddOwnDirs(std::vector<std::string>* out, const char* tree_dir, const char* reldir) {
   if (RunningFromBuildTree()) {
-    AddIfDir(&out, FATHOM_BUILD_PLUGIN_DIR);
-    return out;
+    AddIfDir(out, tree_dir);
+    return;
   }
   const fs::path prefix = OwnPrefix();
-  if (!prefix.empty()) AddIfDir(&out, prefix / FATHOM_INSTALL_PLUGIN_RELDIR);
-  if (*FATHOM_INSTALL_PREFIX) AddIfDir(&out, fs::path(FATHOM_INSTALL_PREFIX) / FATHOM_INSTALL_PLUGIN_RELDIR);
+  if (!prefix.empty()) AddIfDir(out, prefix / reldir);
+  if (*FATHOM_INSTALL_PREFIX) AddIfDir(out, fs::path(FATHOM_INSTALL_PREFIX) / reldir);
+}
+}  // namespace
+
+std::vector<std::string> OwnPluginDirs() {
+  std::vector<std::string> out;
+  AddOwnDirs(&out, FATHOM_BUILD_PLUGIN_DIR, FATHOM_INSTALL_PLUGIN_RELDIR);
   return out;
 }
 
 std::vector<std::string> ModelSearchPath() {
   std::vector<std::string> out = PathListFromEnv("FATHOM_MODEL_PATH");
-  if (RunningFromBuildTree()) {
-    AddIfDir(&out, FATHOM_SOURCE_MODEL_DIR);
-    return out;
-  }
-  const fs::path prefix = OwnPrefix();
-  if (!prefix.empty()) AddIfDir(&out, prefix / FATHOM_INSTALL_MODEL_RELDIR);
-  if (*FATHOM_INSTALL_PREFIX) AddIfDir(&out, fs::path(FATHOM_INSTALL_PREFIX) / FATHOM_INSTALL_MODEL_RELDIR);
+  AddOwnDirs(&out, FATHOM_SOURCE_MODEL_DIR, FATHOM_INSTALL_MODEL_RELDIR);
   return out;
 }
 

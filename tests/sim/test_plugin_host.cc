@@ -110,6 +110,32 @@ TEST(PluginHost, TwoOwnersOfOneDofIsALoadError) {
   EXPECT_NE(msg.find("(line 5)"), std::string::npos) << msg;
 }
 
+// A controller whose output is nonzero on a DOF it does not own (dofs="z"
+// but it computes surge and yaw) is warned about once, naming the world file
+// and line, the plugin, the DOFs and values, and the dofs="..." that fixes it;
+// the vehicle still gets only the owned DOF.
+TEST(PluginHost, OutputOnADofNotOwnedWarnsOnceWithTheFix) {
+  auto b = BuildWorld(World("<plugin file=\"test_constant_ctrl\" dofs=\"z\" X=\"30\" Z=\"2\" N=\"-1.5\"/>"));
+  ::testing::internal::CaptureStderr();
+  for (int k = 0; k < 50; ++k) b.sim->Step();
+  const std::string err = ::testing::internal::GetCapturedStderr();
+  const std::string expected =
+      "fathom: warning: " + b.sim->spec().path + ":5: plugin 'test_constant_ctrl' of vehicle 'rov' computes surge force X (u) = "
+      "30, yaw moment N (yaw) = -1.5 at t=0 s, but it owns only dofs=\"z\", so this never reaches the vehicle. To "
+      "apply it, give the controller those DOFs: dofs=\"z u yaw\" (each DOF has one controller; take them from "
+      "another one if it owns them)\n";
+  EXPECT_EQ(err, expected);
+  const double* tau = b.sim->signal(0, "tau");
+  EXPECT_EQ(tau[0], 0.0);
+  EXPECT_EQ(tau[2], 2.0);
+  EXPECT_EQ(tau[5], 0.0);
+  // A controller that writes only what it owns says nothing.
+  auto quiet = BuildWorld(World("<plugin file=\"test_constant_ctrl\" dofs=\"z yaw\" Z=\"2\" N=\"-1.5\"/>"));
+  ::testing::internal::CaptureStderr();
+  for (int k = 0; k < 50; ++k) quiet.sim->Step();
+  EXPECT_EQ(::testing::internal::GetCapturedStderr(), "");
+}
+
 TEST(PluginHost, ControllersShareAVehicleByDof) {
   auto b = BuildWorld(World(
       "<plugin file=\"scripted_wrench\" dofs=\"u v yaw\"><constant wrench=\"1 2 3 4 5 6\"/></plugin>\n"
