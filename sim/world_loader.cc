@@ -265,6 +265,7 @@ void ApplyOverride(XMLDocument* doc, const SetOverride& o) {
   if (!segs.empty() && segs.front().first == "world" && segs.front().second.empty() && segs.size() > 1)
     segs.erase(segs.begin());  // "world.seed" and "seed" both work
   const std::string where = "--set " + o.path + ": ";
+  const std::string& last_attr = segs.back().first;
   for (size_t k = 0; k + 1 < segs.size(); ++k) {
     const auto& [name, sel] = segs[k];
     std::vector<XMLElement*> matches;
@@ -276,15 +277,13 @@ void ApplyOverride(XMLDocument* doc, const SetOverride& o) {
       const char* label = c->Attribute("name") ? c->Attribute("name") : c->Attribute("file");
       if (label) labels.push_back(label);
     }
-    // An optional element of which a world has at most one (<physics>, <water>,
-    // <log>, <render>) is created when absent: --set log.rate=50 works on a world
-    // without <log>, as if it had an empty one.
-    static const std::set<std::string> kSingletons = {"physics", "water", "log", "render"};
-    if (matches.empty() && cur == doc->RootElement() && sel.empty() && kSingletons.count(name)) {
-      XMLElement* made = doc->NewElement(name.c_str());
-      cur->InsertFirstChild(made);
-      matches.push_back(made);
-    }
+    // An optional element the world leaves out (<physics>, <water>, <log>,
+    // <render>): --set changes what the file has and does not add elements, so
+    // say that and how to add it.
+    static const std::set<std::string> kOptional = {"physics", "water", "log", "render"};
+    if (matches.empty() && cur == doc->RootElement() && kOptional.count(name))
+      throw InputError(where + "the world has no <" + name + "> element, and --set changes only what the file has: add <" +
+                       name + " " + last_attr + "=\"...\"/> to <world> in the world file");
     if (matches.empty()) {
       std::sort(names_here.begin(), names_here.end());
       names_here.erase(std::unique(names_here.begin(), names_here.end()), names_here.end());

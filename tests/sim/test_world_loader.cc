@@ -14,6 +14,7 @@
 #include <vector>
 
 #include <gtest/gtest.h>
+#include <stdlib.h>
 
 #include "sim/error.h"
 #include "support/world_fixture.h"
@@ -575,6 +576,41 @@ TEST_F(WorldLoader, PluginAttributesOfTheHost) {
 
 // --- --set overrides.
 
+// --set on a world without an optional element: it does not create it
+// (docs/world-format.md) and says how to add it, instead of "expected one of
+// 'physics', 'vehicle' or 'vehicle'"; a wrong name lists each element once.
+TEST_F(WorldLoader, SetOnAnAbsentOptionalElementSaysHowToAddIt) {
+  const std::string xml = "<world name=\"w\">\n<physics duration=\"1\"/>\n<vehicle name=\"a\" model=\"../models/rov.urdf\"/>\n"
+                          "<vehicle name=\"b\" model=\"../models/rov.urdf\"/>\n</world>\n";
+  EXPECT_CONTAINS(Error(xml, Sets({"log.rate=50"})),
+             "--set log.rate: the world has no <log> element, and --set changes only what the file has: add "
+             "<log rate=\"...\"/> to <world> in the world file");
+  EXPECT_EQ(Error(xml, Sets({"log.rate=50"})).find("'vehicle' or 'vehicle'"), std::string::npos);
+  const std::string e = Error(xml, Sets({"vehicel[a].pose.xyz=0 0 1"}));
+  EXPECT_CONTAINS(e, "--set vehicel[a].pose.xyz: no <vehicel> in <world> (did you mean 'vehicle'?)");
+  const std::string f = Error(xml, Sets({"zzzzzz.rate=1"}));
+  EXPECT_CONTAINS(f, "(expected one of 'physics' or 'vehicle')");
+}
+
+// model="NAME" (no folder, no extension) or model://NAME is looked up on
+// $FATHOM_MODEL_PATH (then fathom's own models): NAME/NAME.urdf,
+// NAME/model.urdf or NAME.urdf; an unknown name says where it looked.
+TEST_F(WorldLoader, ModelByNameOnTheModelPath) {
+  fs::create_directories(dir_ + "/lib/sub");
+  std::ofstream(dir_ + "/lib/sub/model.urdf") << "<robot name=\"sub\"/>\n";
+  setenv("FATHOM_MODEL_PATH", (dir_ + "/nothing:" + dir_ + "/models:" + dir_ + "/lib").c_str(), 1);
+  const auto world = [](const std::string& model) {
+    return "<world name=\"w\">\n<vehicle name=\"v\" model=\"" + model + "\"/>\n</world>\n";
+  };
+  EXPECT_EQ(Load(world("rov")).vehicles.at(0).model, dir_ + "/models/rov.urdf");
+  EXPECT_EQ(Load(world("model://sub")).vehicles.at(0).model, dir_ + "/lib/sub/model.urdf");
+  const std::string e = Error(world("bluerov3"));
+  EXPECT_CONTAINS(e, At(2) + "<vehicle model>: no model named 'bluerov3' on the model path");
+  EXPECT_CONTAINS(e, "\n  " + dir_ + "/models\n  " + dir_ + "/lib");
+  EXPECT_CONTAINS(e, "../models/bluerov3/bluerov3.urdf");
+  unsetenv("FATHOM_MODEL_PATH");
+}
+
 TEST_F(WorldLoader, SetAttribute) {
   const WorldSpec w = Load(kTwoVehicles, Sets({"physics.duration=60", "world.seed=7", "physics.gravity=0"}));
   EXPECT_EQ(w.duration, 60.0);
@@ -654,7 +690,7 @@ TEST_F(WorldLoader, SetNoSuchElementWithDidYouMean) {
   EXPECT_CONTAINS(Error(kTwoVehicles, Sets({"vehicle[aa].pose.xyz=0 0 0"})),
                   "--set vehicle[aa].pose.xyz: no <vehicle> named 'aa' (did you mean 'a'?)");
   // --set changes what is there; it does not create elements.
-  EXPECT_CONTAINS(Error(kTwoVehicles, Sets({"log.rate=10"})), "--set log.rate: no <log> in <world>");
+  EXPECT_CONTAINS(Error(kTwoVehicles, Sets({"log.rate=10"})), "--set log.rate: the world has no <log> element");
 }
 
 TEST_F(WorldLoader, SetAmbiguousElement) {
