@@ -80,11 +80,21 @@ add_test(NAME cli_end_to_end
 add_test(NAME identify_cli
   COMMAND ${CMAKE_COMMAND} -E env FATHOM=$<TARGET_FILE:fathom> SRC=${CMAKE_SOURCE_DIR}
           bash ${CMAKE_SOURCE_DIR}/tests/integration/identify_test.sh)
+# `fathom plot` end to end: the figures of a run, two runs overlaid, --columns, bad input.
+add_test(NAME plot_cli
+  COMMAND ${CMAKE_COMMAND} -E env FATHOM=$<TARGET_FILE:fathom> SRC=${CMAKE_SOURCE_DIR}
+          bash ${CMAKE_SOURCE_DIR}/tests/integration/plot_test.sh)
 # The SDK as a user sees it: install, build examples/depth_pd out of tree, load it.
 add_test(NAME example_plugin_out_of_tree
   COMMAND ${CMAKE_COMMAND} -E env FATHOM_BUILD=${CMAKE_BINARY_DIR} SRC=${CMAKE_SOURCE_DIR}
           CMAKE=${CMAKE_COMMAND} bash ${CMAKE_SOURCE_DIR}/tests/integration/example_plugin_test.sh)
 set_tests_properties(example_plugin_out_of_tree PROPERTIES TIMEOUT 600)
+# An installed fathom stands alone: a moved copy of the prefix runs the installed worlds, resolves
+# models by name, and (strace) opens nothing in the source or build tree.
+add_test(NAME install_tree_standalone
+  COMMAND ${CMAKE_COMMAND} -E env FATHOM_BUILD=${CMAKE_BINARY_DIR} SRC=${CMAKE_SOURCE_DIR}
+          CMAKE=${CMAKE_COMMAND} bash ${CMAKE_SOURCE_DIR}/tests/integration/install_tree_test.sh)
+set_tests_properties(install_tree_standalone PROPERTIES TIMEOUT 600)
 
 # Every thesis experiment world loads and runs (2 simulated seconds each).
 add_test(NAME thesis_worlds

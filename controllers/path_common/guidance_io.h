@@ -20,7 +20,8 @@
 //   "gamma"     1    the path parameter, m of arc length (aguiar, romulo: the
 //                    virtual target; los: the vehicle's along-track progress)
 // Log columns: cte, gamma, along_track (m, the vehicle's nearest point),
-// section (index of the current section for cte, 0-based), and the plugin's
+// section (index of the current section for cte, 0-based), path_ref_x,
+// path_ref_y ("path_ref" x y: the trace of the path followed), and the plugin's
 // own (docs/controllers/guidance.md).
 // Metrics (Finish): those of mission_metrics.h and section_switches (switches
 // of the vehicle's section tracker).
@@ -67,6 +68,8 @@ class GuidanceIo {
     host.LogColumn("gamma", &log_gamma_);
     host.LogColumn("along_track", &log_along_);
     host.LogColumn("section", &log_section_);
+    host.LogColumn("path_ref_x", &path_ref_[0]);  // the path's reference point, for `fathom plot`'s top view
+    host.LogColumn("path_ref_y", &path_ref_[1]);
   }
 
   void Reset() {
@@ -120,8 +123,10 @@ class GuidanceIo {
     host.Metric("max_abs_cte_after_approach", metrics_.max_abs_cte_after_approach());
     host.Metric("rms_cte_after_approach", metrics_.rms_cte_after_approach());
     host.Metric("mean_abs_cte", metrics_.mean_abs_cte());
-    host.Metric("approach_time", metrics_.approach_time());
-    host.Metric("completion_time", metrics_.completion_time());
+    // Times of physics steps, printed on the step grid (71.35, not 71.35000000000001).
+    const double dt = host.world().step;
+    host.Metric("approach_time", OnGrid(metrics_.approach_time(), dt));
+    host.Metric("completion_time", OnGrid(metrics_.completion_time(), dt));
     host.Metric("path_completed", metrics_.path_completed());
     host.Metric("section_switches", tracker_.switches());
   }

@@ -116,6 +116,111 @@ TEST(RenderCli, VideoWithFfmpegAssemblesTheFrames) {
   EXPECT_NE(r.err.find("video -> " + out + "/mission.mp4"), std::string::npos) << r.err;
 }
 
+// The real ffmpeg (scripts/setup.sh installs it): with no --video option the
+// run directory gets <world>.mp4, H.264, one video frame per PNG frame
+// (duration x fps), the frame size, and a duration of frames / fps.
+TEST(RenderCli, RealFfmpegWritesWorldMp4BesideTheFrames) {
+  const std::string out = testing::TempDir("render_cli_mp4") + "/run";
+  const Result r = Fathom("render " + kWorld + " --out " + out + " --duration 2 --fps 12 --size 320x180");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string mp4 = out + "/default.mp4";
+  ASSERT_TRUE(fs::exists(mp4)) << r.err;
+  EXPECT_FALSE(fs::exists(mp4 + ".part"));
+  EXPECT_NE(r.err.find("video -> " + mp4), std::string::npos) << r.err;
+  EXPECT_EQ(CountFrames(out + "/frames"), 24u);
+  const std::string probe_out = testing::TempDir("render_cli_mp4") + "/probe";
+  const std::string cmd = "ffprobe -v error -select_streams v:0 -count_frames -show_entries "
+                          "stream=codec_name,width,height,nb_read_frames,avg_frame_rate:format=duration "
+                          "-of default=noprint_wrappers=1 " + mp4 + " >" + probe_out;
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << "ffprobe failed on " << mp4;
+  const std::string p = Slurp(probe_out);
+  EXPECT_NE(p.find("codec_name=h264\n"), std::string::npos) << p;
+  EXPECT_NE(p.find("width=320\n"), std::string::npos) << p;
+  EXPECT_NE(p.find("height=180\n"), std::string::npos) << p;
+  EXPECT_NE(p.find("avg_frame_rate=12/1\n"), std::string::npos) << p;
+  EXPECT_NE(p.find("nb_read_frames=24\n"), std::string::npos) << p;  // 2 s x 12 fps
+  const size_t d = p.find("duration=");
+  ASSERT_NE(d, std::string::npos) << p;
+  EXPECT_NEAR(std::stod(p.substr(d + 9)), 2.0, 1e-3) << p;
+  EXPECT_GT(fs::file_size(mp4), 1000u);
+}
+
+// Without ffmpeg on PATH the default video is skipped with a clear note,
+// exit 0, the frames kept; --no-video asks for none and says nothing.
+TEST(RenderCli, DefaultVideoWithoutFfmpegSaysSoAndNoVideoIsSilent) {
+  const std::string out = testing::TempDir("render_cli_mp4") + "/run";
+  Result r = Fathom("render " + kWorld + " --out " + out + " --duration 0.5 --fps 4 --size 64x48", "PATH=/nonexistent");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("fathom: no video: ffmpeg is not installed (Debian: apt-get install ffmpeg); the frames are in " +
+                       out + "/frames"),
+            std::string::npos)
+      << r.err;
+  EXPECT_EQ(r.err.find("warning"), std::string::npos) << r.err;
+  EXPECT_EQ(CountFrames(out + "/frames"), 2u);
+  EXPECT_FALSE(fs::exists(out + "/default.mp4"));
+  r = Fathom("render " + kWorld + " --out " + out + " --force --duration 0.5 --fps 4 --size 64x48 --no-video");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.err.find("video"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(out + "/default.mp4"));
+  r = Fathom("render " + kWorld + " --out " + out + "2 --no-video --video x.mp4");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("--video and --no-video exclude each other"), std::string::npos) << r.err;
+}
+
+// summary.json prints the simulated time on the step grid (7135 steps of
+// 0.01 s: 71.35), while the CSV keeps the exact double of the log's t.
+TEST(RenderCli, SummaryTimesAreOnTheStepGridTheCsvKeepsExactDoubles) {
+  const std::string out = testing::TempDir("run_grid") + "/run";
+  const Result r = Fathom("run " + kWorld + " --out " + out + " --duration 71.35 --set physics.step=0.01 --quiet");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string summary = Slurp(out + "/summary.json");
+  EXPECT_NE(summary.find("\"simulated_seconds\": 71.35,"), std::string::npos) << summary;
+  const std::string csv = Slurp(out + "/rov.csv");
+  const size_t last = csv.rfind('\n', csv.size() - 2);
+  ASSERT_NE(last, std::string::npos);
+  const std::string t_last = csv.substr(last + 1, csv.find(',', last) - last - 1);
+  EXPECT_EQ(std::stod(t_last), 7135 * 0.01) << t_last;  // the exact product, bit for bit
+}
+
+// MEDUSA floating at its waterline, seen by the chase camera: the camera is in
+// the air, the top of the picture is sky (bright, blue above red), the water
+// below the horizon is darker; the same vehicle at 3 m depth is seen from
+// under water, with no sky.
+TEST(RenderCli, ASurfaceVehicleIsSeenFromAboveTheWater) {
+  const std::string dir = testing::TempDir("render_surface");
+  const auto world = [&](double z) {
+    const std::string f = dir + "/float" + std::to_string(static_cast<int>(z * 10)) + ".world";
+    std::ofstream(f) << "<world name=\"float\"><physics step=\"0.001\" duration=\"1\"/>"
+                     << "<vehicle name=\"medusa\" model=\"" << testing::SourceDir()
+                     << "/models/medusa/medusa.urdf\"><pose xyz=\"0 0 " << z << "\"/>"
+                     << "<plugin file=\"hydrodynamics\"/><plugin file=\"restoring\"/></vehicle></world>";
+    return f;
+  };
+  const auto mean_row = [](const std::vector<uint8_t>& rgb, int w, int row, double out[3]) {
+    out[0] = out[1] = out[2] = 0;
+    for (int x = 0; x < w; ++x)
+      for (int k = 0; k < 3; ++k) out[k] += rgb[(static_cast<size_t>(row) * w + x) * 3 + k] / static_cast<double>(w);
+  };
+  for (const double z : {0.1, 3.0}) {
+    const std::string out = dir + "/run" + std::to_string(static_cast<int>(z * 10));
+    const Result r = Fathom("render " + world(z) + " --out " + out + " --fps 2 --size 320x180 --no-video --quiet");
+    ASSERT_EQ(r.code, 0) << r.err;
+    int w = 0, h = 0;
+    const std::vector<uint8_t> rgb = render::ReadPngRgb(out + "/frames/frame_00001.png", &w, &h);
+    double top[3], bottom[3];
+    mean_row(rgb, w, 2, top);
+    mean_row(rgb, w, h - 3, bottom);
+    if (z < 1) {
+      EXPECT_GT(top[0], 150) << "sky red";  // a pale sky: bright in every channel
+      EXPECT_GT(top[2], 200) << "sky blue";
+      EXPECT_GT(top[2], top[0]) << "blue above red";
+      EXPECT_LT(bottom[0], 0.5 * top[0]) << "the water is darker than the sky";
+    } else {
+      EXPECT_LT(top[0], 100) << "under water: no sky";
+    }
+  }
+}
+
 TEST(RenderCli, MissingMeshIsExitCode2NamingTheFile) {
   const std::string dir = testing::TempDir("render_cli_mesh");
   std::ofstream(dir + "/v.urdf") << R"(<robot name="v"><link name="base_link">
@@ -152,7 +257,7 @@ TEST(RenderCli, HelpListsTheRunOptionsToo) {
   const Result r = Fathom("render --help");
   EXPECT_EQ(r.code, 0);
   for (const char* o : {"--out", "--duration", "--seed", "--set", "--quiet", "--force", "--fps", "--size", "--camera",
-                        "--from", "--to", "--video"})
+                        "--from", "--to", "--video", "--no-video"})
     EXPECT_NE(r.out.find(o), std::string::npos) << o;
 }
 
