@@ -98,6 +98,7 @@ add_executable(fathom
   app/render_command.cc
   app/run_command.cc
   app/run_common.cc
+  app/sweep_command.cc
   app/vehicle_command.cc)
 fathom_layer(fathom app PRIVATE)  # "app/..."; sim, render, sysid come with the libraries it links
 target_link_libraries(fathom PRIVATE fathom_sim nlohmann_json::nlohmann_json)
@@ -128,6 +129,8 @@ endif()
 add_subdirectory(render)
 # System identification: the fathom_sysid library (`fathom identify`), its tests.
 add_subdirectory(sysid)
+# Sweeps: the fathom_sweep library (`fathom sweep`), its tests.
+add_subdirectory(sweep)
 if(FATHOM_BUILD_BENCH)
   add_subdirectory(bench)
 endif()

@@ -11,6 +11,7 @@ int RunCommand(const std::vector<std::string>& args);
 int RenderCommand(const std::vector<std::string>& args);
 int PluginsCommand(const std::vector<std::string>& args);
 int IdentifyCommand(const std::vector<std::string>& args);
+int SweepCommand(const std::vector<std::string>& args);
 
 }  // namespace fathom
 

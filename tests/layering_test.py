@@ -43,13 +43,14 @@ LAYERS = {
     "controllers": {"sdk", "controllers"},
     "render": {"sdk", "sim", "render"},
     "sysid": {"sdk", "sim", "sysid"},
-    "app": {"sdk", "sim", "render", "sysid", "app"},
+    "sweep": {"sdk", "sim", "render", "sweep"},
+    "app": {"sdk", "sim", "render", "sysid", "sweep", "app"},
     "examples": {"sdk"},
     "python": {"sdk", "sim", "python"},
 }
 # Top-level folders that are layers (the SDK is include/).
 FOLDER_LAYER = {"include": "sdk", "sim": "sim", "plugins": "plugins", "controllers": "controllers",
-                "render": "render", "sysid": "sysid", "app": "app", "examples": "examples",
+                "render": "render", "sysid": "sysid", "sweep": "sweep", "app": "app", "examples": "examples",
                 "python": "python"}
 NOT_SCANNED = {"tests", "bench"}
 SOURCE_EXT = (".h", ".hh", ".hpp", ".hxx", ".inl", ".ipp", ".c", ".cc", ".cpp", ".cxx")

@@ -1,0 +1,345 @@
+// fathom sweep end to end through the CLI: plan, run -j 2 with runs that fail,
+// each run byte-identical to `fathom run`, resuming, --only, SIGINT, the
+// progress line on a terminal, collect's tables and plots, the Slurm script.
+#include <gtest/gtest.h>
+#include <pty.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <thread>
+
+#include "support/world_fixture.h"
+#include "sweep/csv_table.h"
+#include "sweep/stats.h"
+
+namespace fathom::sweep {
+namespace {
+
+namespace fs = std::filesystem;
+using fathom::testing::ReadFile;
+
+const char* kWorld = R"(<world name="tiny" seed="1">
+  <physics step="0.001" duration="1"/>
+  <water density="1000"/>
+  <log rate="20"/>
+  <vehicle name="rov" model="@MODELS@/bluerov2_heavy/bluerov2_heavy.urdf">
+    <pose xyz="0 0 2"/>
+    <plugin file="scripted_wrench" rate="100"><constant wrench="20 0 0 0 0 0"/></plugin>
+    <plugin file="hydrodynamics"/>
+    <plugin file="restoring"/>
+  </vehicle>
+</world>
+)";
+
+const char* kSweep = R"(<sweep name="tiny" world="tiny.world">
+  <parameter path="water.density" values="1000 1025"/>
+  <parameter path="vehicle[rov].plugin[scripted_wrench].constant.wrench">
+    <value>20 0 0 0 0 0</value>
+    <value>1e15 0 0 0 0 0</value>
+  </parameter>
+  <replicates count="2" first_seed="3"/>
+  <metric name="x" path="vehicles.rov.final_state.x"/>
+  <metric name="u" path="vehicles.rov.final_state.u"/>
+</sweep>
+)";
+
+struct Result {
+  int code;
+  std::string err, out;
+};
+
+Result Fathom(const std::string& args) {
+  const std::string dir = fathom::testing::TempDir("fathom_cmd");
+  const std::string cmd = std::string(FATHOM_EXE) + " " + args + " >" + dir + "/out 2>" + dir + "/err";
+  const int st = std::system(cmd.c_str());
+  Result r{WIFEXITED(st) ? WEXITSTATUS(st) : -1, ReadFile(dir + "/err"), ReadFile(dir + "/out")};
+  fs::remove_all(dir);
+  return r;
+}
+
+std::string Replace(std::string s, const std::string& from, const std::string& to) {
+  for (size_t p = 0; (p = s.find(from, p)) != std::string::npos; p += to.size()) s.replace(p, from.size(), to);
+  return s;
+}
+
+// A folder with tiny.world and tiny.sweep (sweep text `sweep`).
+std::string MakeSweepDir(const std::string& sweep = kSweep) {
+  const std::string dir = fathom::testing::TempDir("fathom_sweep");
+  std::ofstream(dir + "/tiny.world") << Replace(kWorld, "@MODELS@", std::string(FATHOM_SOURCE_DIR) + "/models");
+  std::ofstream(dir + "/tiny.sweep") << sweep;
+  return dir;
+}
+
+nlohmann::json Summary(const std::string& path) {
+  std::ifstream in(path);
+  nlohmann::json j = nlohmann::json::parse(in);
+  for (const char* k : {"wall_seconds", "real_time_factor", "steps_per_second"}) j.erase(k);
+  return j;
+}
+
+TEST(SweepRun, PlanRunResumeCollect) {
+  const std::string d = MakeSweepDir();
+  const std::string plan = d + "/plan";
+  Result r = Fathom("sweep plan " + d + "/tiny.sweep --out " + plan);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.err, "[sweep] tiny: 8 runs (grid) -> " + plan + "/plan.csv\n");
+  const std::string csv = ReadFile(plan + "/plan.csv");
+  EXPECT_EQ(csv.substr(0, csv.find('\n')), "id,seed,water.density,vehicle[rov].plugin[scripted_wrench].constant.wrench");
+  // The same plan again: unchanged; another one: refused without --force.
+  r = Fathom("sweep plan " + d + "/tiny.sweep --out " + plan);
+  EXPECT_EQ(r.code, 0);
+  EXPECT_EQ(r.err, "[sweep] tiny: plan unchanged, 8 runs -> " + plan + "/plan.csv\n");
+  EXPECT_EQ(ReadFile(plan + "/plan.csv"), csv);
+
+  r = Fathom("sweep run " + plan + " -j 2");
+  EXPECT_EQ(r.code, 5) << r.err;  // some runs failed
+  EXPECT_NE(r.err.find("[sweep] tiny: 8 runs: 4 ok, 4 failed, 0 already done, in "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("[sweep] run 0002 failed (exit 3): "), std::string::npos) << r.err;
+  const sweep::CsvTable t = ReadCsv(plan + "/plan.csv");
+  for (const auto& row : t.rows) {
+    const std::string id = row[0], run = plan + "/runs/" + id;
+    EXPECT_FALSE(fs::exists(run + ".partial")) << id;
+    EXPECT_FALSE(fs::exists(plan + "/status/" + id + ".log")) << id;
+    std::ifstream sin(plan + "/status/" + id + ".json");
+    const nlohmann::json st = nlohmann::json::parse(sin);
+    const bool diverges = row[3].rfind("1e15", 0) == 0;
+    EXPECT_EQ(st["exit_code"], diverges ? 3 : 0) << id;
+    // The run is exactly what fathom run writes.
+    const std::string ref = d + "/ref" + id;
+    const Result rr = Fathom("run " + d + "/tiny.world --out " + ref + " --quiet --seed " + row[1] +
+                             " --set water.density=" + row[2] + " --set 'vehicle[rov].plugin[scripted_wrench].constant.wrench=" +
+                             row[3] + "'");
+    EXPECT_EQ(rr.code, diverges ? 3 : 0);
+    EXPECT_EQ(ReadFile(run + "/rov.csv"), ReadFile(ref + "/rov.csv")) << id;
+    EXPECT_FALSE(ReadFile(run + "/rov.csv").empty());
+    EXPECT_EQ(Summary(run + "/summary.json"), Summary(ref + "/summary.json")) << id;
+    if (diverges) EXPECT_NE(st["message"].get<std::string>().find("diverged"), std::string::npos) << st.dump();
+    if (diverges) EXPECT_EQ(st["message"].get<std::string>().find("partial output kept"), std::string::npos);
+  }
+
+  // Resume: all finished, nothing redone.
+  const auto mtime = fs::last_write_time(plan + "/runs/0000/rov.csv");
+  r = Fathom("sweep run " + plan + " -j2");
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("8 runs: 0 ok, 0 failed, 8 already done"), std::string::npos) << r.err;
+  EXPECT_EQ(fs::last_write_time(plan + "/runs/0000/rov.csv"), mtime);
+  // A half-written run is redone, a stale .partial removed.
+  const std::string rov0 = ReadFile(plan + "/runs/0000/rov.csv");
+  fs::remove(plan + "/runs/0000/summary.json");
+  fs::create_directories(plan + "/runs/0001.partial");
+  std::ofstream(plan + "/runs/0001.partial/rov.csv") << "t,x\n0,";
+  r = Fathom("sweep run " + plan + " --jobs 1");
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("8 runs: 1 ok, 0 failed, 7 already done"), std::string::npos) << r.err;
+  EXPECT_EQ(ReadFile(plan + "/runs/0000/rov.csv"), rov0);
+  EXPECT_TRUE(fs::exists(plan + "/runs/0000/summary.json"));
+  // 0001.partial was not in the redo set (0001 is finished) but is ours: it stays until 0001 is redone.
+  fs::remove_all(plan + "/runs/0001.partial");
+
+  // collect
+  r = Fathom("sweep collect " + plan);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.err, "[sweep] tiny: 8 runs: 4 ok, 4 failed, 0 not run -> " + plan +
+                       "/results.csv, summary.md, 2 plots in plots/\n");
+  const sweep::CsvTable res = ReadCsv(plan + "/results.csv");
+  EXPECT_EQ(res.header, (std::vector<std::string>{"id", "seed", "water.density",
+                                                  "vehicle[rov].plugin[scripted_wrench].constant.wrench", "status",
+                                                  "exit_code", "x", "u", "wall_seconds", "message"}));
+  ASSERT_EQ(res.rows.size(), 8u);
+  std::vector<double> x_all, x_1000;
+  for (const auto& row : res.rows) {
+    std::ifstream in(plan + "/runs/" + row[0] + "/summary.json");
+    const nlohmann::json j = nlohmann::json::parse(in);
+    EXPECT_EQ(row[4], j["status"].get<std::string>());
+    if (row[4] != "ok") {
+      EXPECT_EQ(row[4], "diverged");
+      EXPECT_EQ(row[5], "3");
+      EXPECT_NE(row[9].find("diverged"), std::string::npos);
+      continue;
+    }
+    EXPECT_EQ(row[6], FormatDouble(j["vehicles"]["rov"]["final_state"]["x"].get<double>()));
+    x_all.push_back(std::stod(row[6]));
+    if (row[2] == "1000") x_1000.push_back(std::stod(row[6]));
+    EXPECT_GT(std::stod(row[6]), 0.1);  // 20 N of surge for 1 s moves it forward
+  }
+  const std::string md = ReadFile(plan + "/summary.md");
+  const auto num = [](double v) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%.6g", v);
+    return std::string(b);
+  };
+  const Stats all = Describe(x_all), s1000 = Describe(x_1000);
+  EXPECT_NE(md.find("| all | 4 | " + num(all.mean) + " | " + num(all.std) + " | " + num(all.min) + " | " +
+                    num(all.max) + " | [" + num(all.ci_lo) + ", " + num(all.ci_hi) + "] |"),
+            std::string::npos)
+      << md;
+  EXPECT_NE(md.find("| 1000 | 2 | " + num(s1000.mean) + " | 0 | "), std::string::npos) << md;
+  EXPECT_NE(md.find("| 0002 | diverged | 3 | "), std::string::npos) << md;
+  for (const char* png : {"/plots/x-vs-water.density.png", "/plots/u-vs-water.density.png"})
+    EXPECT_EQ(ReadFile(plan + png).substr(1, 3), "PNG") << png;
+  // Collect twice: the same bytes.
+  const std::string res1 = ReadFile(plan + "/results.csv"), png1 = ReadFile(plan + "/plots/x-vs-water.density.png");
+  EXPECT_EQ(Fathom("sweep collect " + plan).code, 0);
+  EXPECT_EQ(ReadFile(plan + "/results.csv"), res1);
+  EXPECT_EQ(ReadFile(plan + "/plots/x-vs-water.density.png"), png1);
+
+  // A different plan into the same folder is refused (its runs would be lost).
+  std::ofstream(d + "/tiny.sweep") << Replace(kSweep, "1000 1025", "1000 1030");
+  r = Fathom("sweep plan " + d + "/tiny.sweep --out " + plan);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(r.err, "fathom: error: " + plan + " holds another plan: pass --force to replace it and its runs, or --out elsewhere\n");
+  fs::remove_all(d);
+}
+
+TEST(SweepRun, OnlyAndErrors) {
+  const std::string d = MakeSweepDir();
+  const std::string plan = d + "/plan";
+  ASSERT_EQ(Fathom("sweep plan " + d + "/tiny.sweep --out " + plan).code, 0);
+  Result r = Fathom("sweep run " + plan + " --only 1,4-5 --quiet");
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.err, "");
+  std::vector<std::string> have;
+  for (const auto& e : fs::directory_iterator(plan + "/runs")) have.push_back(e.path().filename().string());
+  std::sort(have.begin(), have.end());
+  EXPECT_EQ(have, (std::vector<std::string>{"0001", "0004", "0005"}));
+  r = Fathom("sweep run " + plan + " --only 9");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(r.err, "fathom: error: the plan has no run '0009' (ids 0000 to 0007)\n");
+  r = Fathom("sweep run " + plan + " --only 3-1");
+  EXPECT_EQ(r.err, "fathom: error: option --only: the range 3-1 runs backwards\n");
+  r = Fathom("sweep run " + plan + " -j 0");
+  EXPECT_EQ(r.err, "fathom: error: option --jobs: expected a number in [1, 4096], got '0'\n");
+  r = Fathom("sweep run " + d + "/nothing");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(r.err, "fathom: error: " + d + "/nothing/plan.json: cannot read the plan: is " + d +
+                       "/nothing a plan folder (made by fathom sweep plan)?\n");
+  r = Fathom("sweep plam x");
+  EXPECT_EQ(r.err, "fathom: error: fathom sweep: unknown command 'plam' (did you mean 'plan'?) (fathom sweep --help)\n");
+  // collect with a metric path that is in no summary.json
+  std::ofstream(d + "/bad.sweep") << Replace(kSweep, "final_state.u", "final_state.uu");
+  ASSERT_EQ(Fathom("sweep plan " + d + "/bad.sweep --out " + d + "/bad").code, 0);
+  ASSERT_EQ(Fathom("sweep run " + d + "/bad --only 0 --quiet").code, 0);
+  r = Fathom("sweep collect " + d + "/bad");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find(d + "/bad.sweep: <metric name=\"u\" path=\"vehicles.rov.final_state.uu\">: in run 0000's "
+                           "summary.json: no key 'uu' in vehicles.rov.final_state (keys: x, y, z, roll, pitch, yaw, "
+                           "u, v, w, p, q, r) (did you mean 'u'?)"),
+            std::string::npos)
+      << r.err;
+  // Planting into a folder that is not a plan is refused, even with --force.
+  fs::create_directories(d + "/other");
+  std::ofstream(d + "/other/keep.txt") << "mine";
+  r = Fathom("sweep plan " + d + "/tiny.sweep --out " + d + "/other --force");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("holds no plan.json: refusing to replace it even with --force"), std::string::npos) << r.err;
+  EXPECT_EQ(ReadFile(d + "/other/keep.txt"), "mine");
+  fs::remove_all(d);
+}
+
+TEST(SweepRun, SigintStopsCleanlyAndResumes) {
+  const std::string d = MakeSweepDir(R"(<sweep name="tiny" world="tiny.world">
+  <parameter path="physics.duration" values="0.2 60 60"/>
+</sweep>
+)");
+  const std::string plan = d + "/plan";
+  ASSERT_EQ(Fathom("sweep plan " + d + "/tiny.sweep --out " + plan).code, 0);
+  const std::string err = d + "/err";
+  const pid_t pid = fork();
+  if (pid == 0) {
+    freopen(err.c_str(), "w", stderr);
+    execl(FATHOM_EXE, FATHOM_EXE, "sweep", "run", plan.c_str(), "-j", "1", static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  // Wait for the first run to finish and the second to start, then interrupt.
+  const auto t0 = std::chrono::steady_clock::now();
+  while (!(fs::exists(plan + "/status/0000.json") && fs::exists(plan + "/runs/0001.partial/summary.json") == false &&
+           fs::exists(plan + "/runs/0001.partial")) &&
+         std::chrono::steady_clock::now() - t0 < std::chrono::seconds(60))
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  ASSERT_TRUE(fs::exists(plan + "/runs/0001.partial"));
+  kill(pid, SIGINT);
+  int st = 0;
+  waitpid(pid, &st, 0);
+  ASSERT_TRUE(WIFEXITED(st));
+  EXPECT_EQ(WEXITSTATUS(st), 130);
+  EXPECT_NE(ReadFile(err).find("[sweep] interrupted: 1 of 3 runs finished and kept, 2 to do: `fathom sweep run " +
+                               plan + "` resumes"),
+            std::string::npos)
+      << ReadFile(err);
+  EXPECT_TRUE(fs::exists(plan + "/runs/0000/summary.json"));
+  EXPECT_FALSE(fs::exists(plan + "/runs/0001.partial"));
+  EXPECT_FALSE(fs::exists(plan + "/runs/0001"));
+  EXPECT_FALSE(fs::exists(plan + "/status/0001.json"));
+  EXPECT_FALSE(fs::exists(plan + "/status/0001.log"));
+  const Result r = Fathom("sweep run " + plan + " -j 2");
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("3 runs: 2 ok, 0 failed, 1 already done"), std::string::npos) << r.err;
+  fs::remove_all(d);
+}
+
+TEST(SweepRun, ProgressLineOnATerminal) {
+  const std::string d = MakeSweepDir();
+  const std::string plan = d + "/plan";
+  ASSERT_EQ(Fathom("sweep plan " + d + "/tiny.sweep --out " + plan).code, 0);
+  int master = -1;
+  const pid_t pid = forkpty(&master, nullptr, nullptr, nullptr);
+  if (pid == 0) {
+    execl(FATHOM_EXE, FATHOM_EXE, "sweep", "run", plan.c_str(), "-j2", static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  std::string screen;
+  char buf[4096];
+  for (ssize_t n; (n = read(master, buf, sizeof buf)) > 0;) screen.append(buf, n);
+  int st = 0;
+  waitpid(pid, &st, 0);
+  close(master);
+  EXPECT_EQ(WEXITSTATUS(st), 5);
+  EXPECT_NE(screen.find("\r\033[K[sweep] tiny  "), std::string::npos) << screen;
+  EXPECT_NE(screen.find("/8 done  "), std::string::npos) << screen;
+  EXPECT_NE(screen.find(" running  ETA "), std::string::npos) << screen;
+  EXPECT_NE(screen.find("8/8 done  4 failed"), std::string::npos) << screen;
+  fs::remove_all(d);
+}
+
+TEST(SweepRun, SlurmScript) {
+  const std::string d = MakeSweepDir();
+  const std::string plan = d + "/plan";
+  ASSERT_EQ(Fathom("sweep plan " + d + "/tiny.sweep --out " + plan).code, 0);
+  ASSERT_EQ(Fathom("sweep run " + plan + " --only 2 --quiet").code, 5);
+  Result r = Fathom("sweep slurm " + plan + " --chunk 3 --max-parallel 2 --partition debug --time 0:10:00");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.err, "[sweep] tiny: 7 runs in 3 array tasks -> " + plan + "/slurm/sweep.sbatch\n");
+  EXPECT_EQ(r.out, "");
+  const std::string script = ReadFile(plan + "/slurm/sweep.sbatch");
+  EXPECT_EQ(script,
+            "#!/bin/bash\n"
+            "# fathom sweep tiny: 7 runs in 3 array tasks of up to 3 (written by `fathom sweep slurm`)\n"
+            "#SBATCH --job-name=fathom-tiny\n"
+            "#SBATCH --array=0-2%2\n"
+            "#SBATCH --ntasks=1\n"
+            "#SBATCH --cpus-per-task=1\n"
+            "#SBATCH --output=" + plan + "/slurm/%A_%a.out\n"
+            "#SBATCH --partition=debug\n"
+            "#SBATCH --time=0:10:00\n"
+            "set -euo pipefail\n"
+            "chunks=(\n  0000-0001,0003\n  0004-0006\n  0007\n)\n"
+            "exec '" + std::string(fs::canonical(FATHOM_EXE)) + "' sweep run '" + plan +
+                "' --only \"${chunks[$SLURM_ARRAY_TASK_ID]}\" --jobs 1 --quiet\n");
+  // An array task's chunk, as the script runs it (SLURM_ARRAY_TASK_ID=0).
+  r = Fathom("sweep run " + plan + " --only 0000-0001,0003 --quiet");
+  EXPECT_EQ(r.code, 5) << r.err;  // 0003 diverges
+  EXPECT_EQ(r.err, "");
+  EXPECT_TRUE(fs::exists(plan + "/runs/0003/summary.json"));
+  r = Fathom("sweep slurm " + plan + " --submit --time 'a b'");
+  EXPECT_EQ(r.code, 2);
+  fs::remove_all(d);
+}
+
+}  // namespace
+}  // namespace fathom::sweep
