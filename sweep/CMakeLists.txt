@@ -33,4 +33,10 @@ if(FATHOM_BUILD_TESTS)
     target_compile_definitions(test_${t} PRIVATE FATHOM_EXE="$<TARGET_FILE:fathom>")
   endforeach()
   target_link_libraries(test_sweep_run PRIVATE util)  # forkpty: the progress line on a terminal
+  # The real Slurm test: its own munged, slurmctld and slurmd in a temporary
+  # folder, stopped by pid whatever happens; fails (never skips) without
+  # slurm-wlm and munge (scripts/setup.sh installs them).
+  add_test(NAME sweep_slurm COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/integration/sweep_slurm_test.py
+           $<TARGET_FILE:fathom> ${CMAKE_SOURCE_DIR})
+  set_tests_properties(sweep_slurm PROPERTIES TIMEOUT 600 FAIL_REGULAR_EXPRESSION "FAIL:")
 endif()
