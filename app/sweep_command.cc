@@ -15,6 +15,7 @@
 #include "sim/error.h"
 #include "sim/world_loader.h"
 #include "sweep/collect.h"
+#include "sweep/compare.h"
 #include "sweep/local_runner.h"
 #include "sweep/plan.h"
 #include "sweep/slurm.h"
@@ -40,7 +41,9 @@ const char* kSweepUsage =
     "  collect DIR                        write DIR/results.csv, DIR/summary.md and DIR/plots/*.png\n"
     "  slurm DIR [--partition P] [--time T] [--max-parallel K] [--chunk C] [--cpus-per-task N] [--submit]\n"
     "                                     write DIR/slurm/sweep.sbatch (a job array); --submit runs sbatch\n"
-    "                                     and prints the job id\n\n"
+    "                                     and prints the job id\n"
+    "  compare DIR... --metric M --out PREFIX [--title T]\n"
+    "                                     one metric across collected sweeps: PREFIX.md and PREFIX.png\n\n"
     "exit codes: 0 ok, 2 bad input, 5 (run) some runs failed (recorded, see collect), 130 (run) interrupted\n";
 
 std::string ReadFile(const fs::path& p) {
@@ -168,6 +171,22 @@ int SlurmCommand(const std::vector<std::string>& args) {
   return kExitOk;
 }
 
+int CompareCommand(const std::vector<std::string>& args) {
+  const std::vector<OptionSpec> options = {{"metric", true, false, "the metric (a results.csv column)"},
+                                           {"out", true, false, "PREFIX: writes PREFIX.md and PREFIX.png"},
+                                           {"title", true, false, "the table's and the figure's title"}};
+  const ParsedArgs a = ParseArgs(args, options);
+  if (a.positionals.empty()) throw InputError("fathom sweep compare: expected one or more collected plan folders");
+  if (!a.Has("metric") || !a.Has("out")) throw InputError("fathom sweep compare: --metric and --out are required");
+  const fs::path parent = fs::path(a.Get("out")).parent_path();
+  if (!parent.empty() && !fs::is_directory(parent))
+    throw InputError("fathom sweep compare: --out " + a.Get("out") + ": the folder " + parent.string() + " does not exist");
+  Compare(a.positionals, a.Get("metric"), a.Get("out"), a.Get("title"));
+  std::cerr << "[sweep] " << a.positionals.size() << " sweeps compared -> " << a.Get("out") << ".md, " << a.Get("out")
+            << ".png\n";
+  return kExitOk;
+}
+
 }  // namespace
 
 int SweepCommand(const std::vector<std::string>& argv) {
@@ -192,7 +211,9 @@ int SweepCommand(const std::vector<std::string>& argv) {
   if (sub == "run") return RunPlanCommand(args);
   if (sub == "collect") return CollectCommand(args);
   if (sub == "slurm") return SlurmCommand(args);
-  throw InputError("fathom sweep: unknown command '" + sub + "'" + DidYouMean(sub, {"plan", "run", "collect", "slurm"}) +
+  if (sub == "compare") return CompareCommand(args);
+  throw InputError("fathom sweep: unknown command '" + sub + "'" +
+                   DidYouMean(sub, {"plan", "run", "collect", "slurm", "compare"}) +
                    " (fathom sweep --help)");
 }
 

@@ -5,6 +5,7 @@ find_package(GSL REQUIRED)  # Debian libgsl-dev: Phi^-1 and Student's t quantile
 
 add_library(fathom_sweep STATIC
   collect.cc
+  compare.cc
   csv_table.cc
   design.cc
   local_runner.cc

@@ -1,11 +1,13 @@
 #include "sweep/local_runner.h"
 
 #include <fcntl.h>
+#include <poll.h>
 #include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <chrono>
 #include <cstdio>
 #include <cstring>
@@ -28,8 +30,20 @@ namespace {
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 
+// SIGINT/SIGTERM set g_stop; they and SIGCHLD wake the loop through a self-pipe,
+// so a finished run is reaped at once (no polling delay per run).
 volatile sig_atomic_t g_stop = 0;
-void OnStop(int) { g_stop = 1; }
+int g_wake[2] = {-1, -1};
+void Wake() {
+  const int saved = errno;
+  if (g_wake[1] >= 0) (void)!write(g_wake[1], "x", 1);
+  errno = saved;
+}
+void OnStop(int) {
+  g_stop = 1;
+  Wake();
+}
+void OnChild(int) { Wake(); }
 
 struct Running {
   std::string id;
@@ -152,12 +166,24 @@ RunReport RunLocally(const std::string& dir, const Plan& plan, const RunOptions&
     todo.push_back(r);
   }
 
-  struct sigaction sa {}, old_int {}, old_term {};
+  if (pipe2(g_wake, O_CLOEXEC | O_NONBLOCK) != 0) throw std::runtime_error(std::string("pipe: ") + std::strerror(errno));
+  struct sigaction sa {}, sc {}, old_int {}, old_term {}, old_chld {};
   sa.sa_handler = OnStop;
   sigemptyset(&sa.sa_mask);
+  sc.sa_handler = OnChild;
+  sigemptyset(&sc.sa_mask);
+  sc.sa_flags = SA_NOCLDSTOP;
   g_stop = 0;
   sigaction(SIGINT, &sa, &old_int);
   sigaction(SIGTERM, &sa, &old_term);
+  sigaction(SIGCHLD, &sc, &old_chld);
+  const auto restore = [&] {
+    sigaction(SIGINT, &old_int, nullptr);
+    sigaction(SIGTERM, &old_term, nullptr);
+    sigaction(SIGCHLD, &old_chld, nullptr);
+    close(g_wake[0]), close(g_wake[1]);
+    g_wake[0] = g_wake[1] = -1;
+  };
 
   const bool progress = !opt.quiet && isatty(STDERR_FILENO);
   const auto t0 = Clock::now();
@@ -249,21 +275,23 @@ RunReport RunLocally(const std::string& dir, const Plan& plan, const RunOptions&
         continue;
       }
       show(false);
-      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+      pollfd pfd{g_wake[0], POLLIN, 0};
+      poll(&pfd, 1, 250);  // until a run ends, a signal, or the next progress update
+      char drain[64];
+      while (read(g_wake[0], drain, sizeof drain) > 0) {
+      }
     }
   } catch (...) {
     for (const auto& [pid, r] : running) kill(pid, SIGKILL);
     for (const auto& [pid, r] : running) waitpid(pid, nullptr, 0);
-    sigaction(SIGINT, &old_int, nullptr);
-    sigaction(SIGTERM, &old_term, nullptr);
+    restore();
     throw;
   }
   rep.left += static_cast<int>(todo.size());
   rep.interrupted = g_stop != 0;
   rep.wall_seconds = std::chrono::duration<double>(Clock::now() - t0).count();
   if (progress) std::fprintf(stderr, "\r\033[K");
-  sigaction(SIGINT, &old_int, nullptr);
-  sigaction(SIGTERM, &old_term, nullptr);
+  restore();
   g_stop = 0;
   return rep;
 }

@@ -6,6 +6,7 @@
       <  plugins, controllers   (siblings: neither includes the other)
     sim
       <  render, sysid
+      <  sweep                  (above render)
       <  app
     examples (out-of-tree plugins): the SDK only
 

@@ -189,6 +189,27 @@ TEST(SweepRun, PlanRunResumeCollect) {
   EXPECT_EQ(ReadFile(plan + "/results.csv"), res1);
   EXPECT_EQ(ReadFile(plan + "/plots/x-vs-water.density.png"), png1);
 
+  // compare: one metric of collected sweeps side by side (here the same one twice).
+  r = Fathom("sweep compare " + plan + " " + plan + " --metric x --out " + d + "/cmp --title T");
+  ASSERT_EQ(r.code, 0) << r.err;
+  std::vector<double> sorted = x_all;
+  std::sort(sorted.begin(), sorted.end());
+  const auto g4 = [](double v) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%.4g", v);
+    return std::string(b);
+  };
+  // p50 and p95 by nearest rank of 4 values: ranks 2 and 4.
+  const std::string row = "| tiny | 8 | 4 | 4 | " + g4(all.mean) + " | " + g4(all.std) + " | " + g4(sorted[0]) + " | " +
+                          g4(sorted[1]) + " | " + g4(sorted[3]) + " | " + g4(sorted[3]) + " | [" + g4(all.ci_lo) + ", " +
+                          g4(all.ci_hi) + "] |\n";
+  const std::string cmp = ReadFile(d + "/cmp.md");
+  EXPECT_EQ(cmp.substr(0, 4), "# T\n");
+  EXPECT_NE(cmp.find(row + row), std::string::npos) << cmp << "\nexpected " << row;
+  EXPECT_EQ(ReadFile(d + "/cmp.png").substr(1, 3), "PNG");
+  r = Fathom("sweep compare " + plan + " --metric xx --out " + d + "/cmp");
+  EXPECT_EQ(r.err, "fathom: error: " + plan + "/results.csv: no column 'xx' (did you mean 'x'?)\n");
+
   // A different plan into the same folder is refused (its runs would be lost).
   std::ofstream(d + "/tiny.sweep") << Replace(kSweep, "1000 1025", "1000 1030");
   r = Fathom("sweep plan " + d + "/tiny.sweep --out " + plan);
@@ -304,6 +325,35 @@ TEST(SweepRun, ProgressLineOnATerminal) {
   EXPECT_NE(screen.find("/8 done  "), std::string::npos) << screen;
   EXPECT_NE(screen.find(" running  ETA "), std::string::npos) << screen;
   EXPECT_NE(screen.find("8/8 done  4 failed"), std::string::npos) << screen;
+  fs::remove_all(d);
+}
+
+// The study's sweep files plan against the thesis worlds, with the same draws
+// for both controllers and the PID's feed-forward scaled by the error.
+TEST(SweepRun, RobustnessStudyPlans) {
+  const std::string d = fathom::testing::TempDir("fathom_study");
+  const std::string src = FATHOM_SOURCE_DIR;
+  for (const char* s : {"smc_u1p0", "pid_u1p0", "smc_u0p3", "pid_u0p3"}) {
+    const Result r = Fathom("sweep plan " + src + "/worlds/robustness/" + s + ".sweep --out " + d + "/" + s);
+    ASSERT_EQ(r.code, 0) << r.err;
+  }
+  const CsvTable smc = ReadCsv(d + "/smc_u1p0/plan.csv"), pid = ReadCsv(d + "/pid_u0p3/plan.csv");
+  ASSERT_EQ(smc.rows.size(), 50u);
+  ASSERT_EQ(pid.rows.size(), 50u);
+  EXPECT_EQ(pid.header, (std::vector<std::string>{"id", "seed", "model_error", "vehicle[rov].plugin[pid].surge.kff",
+                                                  "vehicle[rov].plugin[pid].sway.kff"}));
+  double lo = 2, hi = 0;
+  for (size_t i = 0; i < 50; ++i) {
+    EXPECT_EQ(smc.rows[i][2], pid.rows[i][2]);
+    const double e = std::stod(pid.rows[i][2]);
+    EXPECT_EQ(pid.rows[i][3], FormatDouble(e * 52));
+    EXPECT_EQ(pid.rows[i][4], pid.rows[i][3]);
+    lo = std::min(lo, e), hi = std::max(hi, e);
+  }
+  EXPECT_GE(lo, 0.75);
+  EXPECT_LT(lo, 0.76);  // one draw in each of 50 strata of width 0.01
+  EXPECT_LE(hi, 1.25);
+  EXPECT_GT(hi, 1.24);
   fs::remove_all(d);
 }
 
