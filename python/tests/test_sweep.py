@@ -11,31 +11,20 @@ import fathom.sweep
 
 ROOT = os.environ.get("FATHOM_SOURCE_DIR") or os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 
-WORLD = """<world name="tiny" seed="1">
-  <physics step="0.001" duration="0.5"/>
-  <water density="1000"/>
-  <vehicle name="rov" model="{root}/models/bluerov2_heavy/bluerov2_heavy.urdf">
-    <pose xyz="0 0 2"/>
-    <plugin file="scripted_wrench" rate="100"><constant wrench="20 0 0 0 0 0"/></plugin>
-    <plugin file="hydrodynamics"/>
-    <plugin file="restoring"/>
-  </vehicle>
-</world>
-"""
-SWEEP = """<sweep name="dask_check" world="tiny.world">
+WORLD = os.path.join(ROOT, "tests", "data", "sweep_tiny.world")
+SWEEP = """<sweep name="dask_check" world="{world}">
   <design type="random" samples="3" seed="5"/>
+  <set path="physics.duration" value="0.5"/>
   <parameter path="water.density" uniform="990 1030"/>
-  <parameter path="vehicle[rov].plugin[scripted_wrench].constant.wrench"><value>20 0 0 0 0 0</value><value>1e15 0 0 0 0 0</value></parameter>
+  <parameter path="vehicle[rov].plugin[scripted_wrench].constant.wrench"><value>20 0 0 0 0 5</value><value>1e15 0 0 0 0 0</value></parameter>
   <metric name="x" path="vehicles.rov.final_state.x"/>
 </sweep>
 """
 
 
 def _plan(tmp, name):
-    with open(os.path.join(tmp, "tiny.world"), "w") as f:
-        f.write(WORLD.format(root=ROOT))
     with open(os.path.join(tmp, "tiny.sweep"), "w") as f:
-        f.write(SWEEP)
+        f.write(SWEEP.format(world=WORLD))
     out = os.path.join(tmp, name)
     subprocess.run([fathom.sweep.fathom_executable(), "sweep", "plan", os.path.join(tmp, "tiny.sweep"), "--out", out],
                    check=True, stderr=subprocess.PIPE)

@@ -34,20 +34,9 @@ import time
 
 DAEMONS = ["munged", "mungekey", "slurmctld", "slurmd", "sbatch", "squeue", "sinfo"]
 
-WORLD = """<world name="tiny" seed="1">
-  <physics step="0.001" duration="{duration}"/>
-  <water density="1000"/>
-  <log rate="20"/>
-  <vehicle name="rov" model="{models}/bluerov2_heavy/bluerov2_heavy.urdf">
-    <pose xyz="0 0 2"/>
-    <plugin file="scripted_wrench" rate="100"><constant wrench="20 0 0 0 0 5"/></plugin>
-    <plugin file="hydrodynamics"/>
-    <plugin file="restoring"/>
-  </vehicle>
-</world>
-"""
 
-SWEEP = """<sweep name="slurm_check" world="tiny.world">
+SWEEP = """<sweep name="slurm_check" world="{world}">
+  <set path="physics.duration" value="{duration}"/>
   <parameter path="water.density" values="{densities}"/>
   <parameter path="vehicle[rov].plugin[scripted_wrench].constant.wrench"><value>20 0 0 0 0 5</value><value>1e15 0 0 0 0 0</value></parameter>
   <replicates count="{replicates}" first_seed="7"/>
@@ -59,6 +48,11 @@ SWEEP = """<sweep name="slurm_check" world="tiny.world">
 
 class Fail(Exception):
     pass
+
+
+def world():
+    """The sweep tests' world (tests/data/sweep_tiny.world)."""
+    return os.path.join(os.path.abspath(SOURCE), "tests", "data", "sweep_tiny.world")
 
 
 def free_ports(n):
@@ -214,11 +208,8 @@ def same_file(a, b):
 
 
 def compare(fathom, tmp, cluster):
-    models = os.path.join(SOURCE, "models")
-    with open(os.path.join(tmp, "tiny.world"), "w") as f:
-        f.write(WORLD.format(duration=2, models=models))
     with open(os.path.join(tmp, "tiny.sweep"), "w") as f:
-        f.write(SWEEP.format(densities="1000 1025", replicates=2))
+        f.write(SWEEP.format(world=world(), duration=2, densities="1000 1025", replicates=2))
     local, remote = os.path.join(tmp, "local"), os.path.join(tmp, "slurm")
     for d in (local, remote):
         run([fathom, "sweep", "plan", os.path.join(tmp, "tiny.sweep"), "--out", d], cluster.env)
@@ -251,11 +242,8 @@ def compare(fathom, tmp, cluster):
 
 
 def bench(fathom, tmp, cluster, tasks):
-    models = os.path.join(SOURCE, "models")
-    with open(os.path.join(tmp, "tiny.world"), "w") as f:
-        f.write(WORLD.format(duration=1, models=models))
     with open(os.path.join(tmp, "tiny.sweep"), "w") as f:
-        f.write(SWEEP.format(densities="1000", replicates=tasks).replace(
+        f.write(SWEEP.format(world=world(), duration=1, densities="1000", replicates=tasks).replace(
             "<value>1e15 0 0 0 0 0</value>", ""))
     plan = os.path.join(tmp, "bench")
     run([fathom, "sweep", "plan", os.path.join(tmp, "tiny.sweep"), "--out", plan], cluster.env)

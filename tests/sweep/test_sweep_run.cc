@@ -24,23 +24,12 @@ namespace {
 namespace fs = std::filesystem;
 using fathom::testing::ReadFile;
 
-const char* kWorld = R"(<world name="tiny" seed="1">
-  <physics step="0.001" duration="1"/>
-  <water density="1000"/>
-  <log rate="20"/>
-  <vehicle name="rov" model="@MODELS@/bluerov2_heavy/bluerov2_heavy.urdf">
-    <pose xyz="0 0 2"/>
-    <plugin file="scripted_wrench" rate="100"><constant wrench="20 0 0 0 0 0"/></plugin>
-    <plugin file="hydrodynamics"/>
-    <plugin file="restoring"/>
-  </vehicle>
-</world>
-)";
+const std::string kWorld = std::string(FATHOM_SOURCE_DIR) + "/tests/data/sweep_tiny.world";
 
-const char* kSweep = R"(<sweep name="tiny" world="tiny.world">
+const char* kSweep = R"(<sweep name="tiny" world="@WORLD@">
   <parameter path="water.density" values="1000 1025"/>
   <parameter path="vehicle[rov].plugin[scripted_wrench].constant.wrench">
-    <value>20 0 0 0 0 0</value>
+    <value>20 0 0 0 0 5</value>
     <value>1e15 0 0 0 0 0</value>
   </parameter>
   <replicates count="2" first_seed="3"/>
@@ -68,11 +57,10 @@ std::string Replace(std::string s, const std::string& from, const std::string& t
   return s;
 }
 
-// A folder with tiny.world and tiny.sweep (sweep text `sweep`).
+// A folder with tiny.sweep (sweep text `sweep`, @WORLD@ the shared test world).
 std::string MakeSweepDir(const std::string& sweep = kSweep) {
   const std::string dir = fathom::testing::TempDir("fathom_sweep");
-  std::ofstream(dir + "/tiny.world") << Replace(kWorld, "@MODELS@", std::string(FATHOM_SOURCE_DIR) + "/models");
-  std::ofstream(dir + "/tiny.sweep") << sweep;
+  std::ofstream(dir + "/tiny.sweep") << Replace(sweep, "@WORLD@", kWorld);
   return dir;
 }
 
@@ -112,7 +100,7 @@ TEST(SweepRun, PlanRunResumeCollect) {
     EXPECT_EQ(st["exit_code"], diverges ? 3 : 0) << id;
     // The run is exactly what fathom run writes.
     const std::string ref = d + "/ref" + id;
-    const Result rr = Fathom("run " + d + "/tiny.world --out " + ref + " --quiet --seed " + row[1] +
+    const Result rr = Fathom("run " + kWorld + " --out " + ref + " --quiet --seed " + row[1] +
                              " --set water.density=" + row[2] + " --set 'vehicle[rov].plugin[scripted_wrench].constant.wrench=" +
                              row[3] + "'");
     EXPECT_EQ(rr.code, diverges ? 3 : 0);
@@ -264,7 +252,7 @@ TEST(SweepRun, OnlyAndErrors) {
 }
 
 TEST(SweepRun, SigintStopsCleanlyAndResumes) {
-  const std::string d = MakeSweepDir(R"(<sweep name="tiny" world="tiny.world">
+  const std::string d = MakeSweepDir(R"(<sweep name="tiny" world="@WORLD@">
   <parameter path="physics.duration" values="0.2 60 60"/>
 </sweep>
 )");
