@@ -199,7 +199,7 @@ TEST(SweepRun, PlanRunResumeCollect) {
   EXPECT_EQ(r.err, "fathom: error: " + plan + "/results.csv: no column 'xx' (did you mean 'x'?)\n");
 
   // A different plan into the same folder is refused (its runs would be lost).
-  std::ofstream(d + "/tiny.sweep") << Replace(kSweep, "1000 1025", "1000 1030");
+  std::ofstream(d + "/tiny.sweep") << Replace(Replace(kSweep, "1000 1025", "1000 1030"), "@WORLD@", kWorld);
   r = Fathom("sweep plan " + d + "/tiny.sweep --out " + plan);
   EXPECT_EQ(r.code, 2);
   EXPECT_EQ(r.err, "fathom: error: " + plan + " holds another plan: pass --force to replace it and its runs, or --out elsewhere\n");
@@ -231,7 +231,7 @@ TEST(SweepRun, OnlyAndErrors) {
   r = Fathom("sweep plam x");
   EXPECT_EQ(r.err, "fathom: error: fathom sweep: unknown command 'plam' (did you mean 'plan'?) (fathom sweep --help)\n");
   // collect with a metric path that is in no summary.json
-  std::ofstream(d + "/bad.sweep") << Replace(kSweep, "final_state.u", "final_state.uu");
+  std::ofstream(d + "/bad.sweep") << Replace(Replace(kSweep, "final_state.u", "final_state.uu"), "@WORLD@", kWorld);
   ASSERT_EQ(Fathom("sweep plan " + d + "/bad.sweep --out " + d + "/bad").code, 0);
   ASSERT_EQ(Fathom("sweep run " + d + "/bad --only 0 --quiet").code, 0);
   r = Fathom("sweep collect " + d + "/bad");
