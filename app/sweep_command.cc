@@ -13,6 +13,8 @@
 #include "app/exit_codes.h"
 #include "app/run_common.h"
 #include "sim/error.h"
+#include "sim/model.h"
+#include "sim/plugin_loader.h"
 #include "sim/world_loader.h"
 #include "sweep/collect.h"
 #include "sweep/compare.h"
@@ -67,6 +69,19 @@ std::string OneDir(const ParsedArgs& a, const std::string& sub, const std::strin
   return a.positionals[0];
 }
 
+// `fathom run ARGS` in a sweep's child process, with main()'s error reporting.
+int RunInChild(const std::vector<std::string>& args) {
+  try {
+    return RunCommand(args);
+  } catch (const InputError& e) {
+    std::cerr << "fathom: error: " << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    std::cerr << "fathom: internal error: " << e.what() << "\n";
+    return kExitInternal;
+  }
+}
+
 int PlanCommand(const std::vector<std::string>& args) {
   const std::vector<OptionSpec> options = {{"out", true, false, "plan folder (default sweeps/<sweep name>)"},
                                            {"force", false, false, "replace a different plan there, and its runs"}};
@@ -106,7 +121,15 @@ int RunPlanCommand(const std::vector<std::string>& args) {
     throw InputError("option --jobs: expected a whole number from 1 to 4096, got '" + a.Get("jobs") + "'");
   if (a.Has("only")) o.only = ParseIdList(a.Get("only"), plan);
   o.quiet = a.Has("quiet");
-  o.fathom_exe = ThisExecutable();
+  o.run = RunInChild;
+  // The plugins' libraries, loaded once here: every forked run finds them
+  // mapped and relocated already (a bad world is left to its run to report).
+  PluginLoader preload;
+  std::shared_ptr<const Model> warm;
+  if (!plan.rows.empty()) try {
+      warm = Model::Compile(LoadWorldFile(plan.world, plan.OverridesOf(plan.rows.front())), &preload);
+    } catch (const std::exception&) {
+    }
   const RunReport r = RunLocally(dir, plan, o);
   if (r.interrupted) {
     std::cerr << "[sweep] interrupted: " << (r.skipped + r.ok + r.failed) << " of " << r.selected

@@ -3,7 +3,6 @@
 #include <fcntl.h>
 #include <poll.h>
 #include <signal.h>
-#include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -14,6 +13,8 @@
 #include <deque>
 #include <filesystem>
 #include <fstream>
+#include <functional>
+#include <iostream>
 #include <map>
 #include <set>
 #include <sstream>
@@ -21,8 +22,6 @@
 
 #include "sim/error.h"
 #include "sweep/run_state.h"
-
-extern char** environ;
 
 namespace fathom::sweep {
 namespace {
@@ -78,27 +77,51 @@ void RemoveOurs(const fs::path& p) {
   if (ec) throw InputError(p.string() + ": cannot remove: " + ec.message());
 }
 
-pid_t Spawn(const std::string& dir, const Plan& plan, const Plan::Row& row, const std::string& exe) {
-  std::vector<std::string> args = {exe, "run", plan.world, "--out", PartialDir(dir, row.id).string(),
-                                   "--seed", std::to_string(row.seed), "--quiet"};
+// A child process for one run: a fork of this process (the executable and its
+// libraries are loaded already, so a run does not pay an exec and dynamic
+// linking), with the signal handlers back to their defaults, stdin from
+// /dev/null, stdout and stderr into status/<id>.log, calling `run` with the
+// arguments of `fathom run`.
+pid_t Spawn(const std::string& dir, const Plan& plan, const Plan::Row& row,
+            const std::function<int(const std::vector<std::string>&)>& run) {
+  std::vector<std::string> args = {plan.world, "--out", PartialDir(dir, row.id).string(), "--seed",
+                                   std::to_string(row.seed), "--quiet"};
   for (const SetOverride& o : plan.OverridesOf(row)) {
     args.push_back("--set");
     args.push_back(o.path + "=" + o.value);
   }
-  std::vector<char*> argv;
-  for (std::string& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
   const std::string log = StatusLogPath(dir, row.id).string();
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_addopen(&fa, 0, "/dev/null", O_RDONLY, 0);
-  posix_spawn_file_actions_addopen(&fa, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_adddup2(&fa, 1, 2);
-  pid_t pid = 0;
-  const int rc = posix_spawn(&pid, exe.c_str(), &fa, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&fa);
-  if (rc != 0) throw std::runtime_error("cannot start " + exe + ": " + std::strerror(rc));
-  return pid;
+  const int fd = open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) throw InputError(log + ": cannot create: " + std::strerror(errno));
+  std::fflush(nullptr);
+  std::cout.flush();
+  const pid_t pid = fork();
+  if (pid < 0) {
+    close(fd);
+    throw std::runtime_error(std::string("fork: ") + std::strerror(errno));
+  }
+  if (pid > 0) {
+    close(fd);
+    return pid;
+  }
+  // The child.
+  signal(SIGINT, SIG_DFL);
+  signal(SIGTERM, SIG_DFL);
+  signal(SIGCHLD, SIG_DFL);
+  const int null = open("/dev/null", O_RDONLY);
+  if (null >= 0) dup2(null, 0);
+  dup2(fd, 1);
+  dup2(fd, 2);
+  int code = 1;
+  try {
+    code = run(args);
+  } catch (...) {
+    code = 1;
+  }
+  std::cout.flush();
+  std::cerr.flush();
+  std::fflush(nullptr);
+  _exit(code);
 }
 
 std::string Duration(double s) {
@@ -263,7 +286,7 @@ RunReport RunLocally(const std::string& dir, const Plan& plan, const RunOptions&
         RemoveOurs(PartialDir(dir, row->id));
         RemoveOurs(RunDir(dir, row->id));
         fs::remove(StatusPath(dir, row->id), ec);
-        const pid_t pid = Spawn(dir, plan, *row, opt.fathom_exe);
+        const pid_t pid = Spawn(dir, plan, *row, opt.run);
         running[pid] = {row->id, Clock::now()};
       }
       if (g_stop && running.empty()) break;

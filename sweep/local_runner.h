@@ -1,7 +1,10 @@
-// Runs a plan's runs on this machine (`fathom sweep run`): each run is one
-// `fathom run` process (the same executable), at most `jobs` at a time, so a
-// run is exactly what `fathom run WORLD --seed S --set ... ` writes and a run
-// that crashes takes nothing else with it. Layout and the finished rule:
+// Runs a plan's runs on this machine (`fathom sweep run`), at most `jobs` at a
+// time, each in its own child process: a fork of this one that calls `run`
+// (the CLI passes the function behind `fathom run`) with the arguments
+//   WORLD --out DIR/runs/<id>.partial --seed S --quiet --set path=value ...
+// so a run is exactly what `fathom run` writes, a run that crashes takes
+// nothing else with it, and no run pays an exec of the executable. This
+// process must be single-threaded (it forks). Layout and the finished rule:
 // sweep/run_state.h.
 //
 // - Finished runs are skipped; anything else of a selected run (a .partial
@@ -16,6 +19,7 @@
 #ifndef FATHOM_SWEEP_LOCAL_RUNNER_H_
 #define FATHOM_SWEEP_LOCAL_RUNNER_H_
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -27,7 +31,8 @@ struct RunOptions {
   int jobs = 1;
   std::vector<std::string> only;  // run ids; empty = every run of the plan
   bool quiet = false;
-  std::string fathom_exe;  // the fathom executable each run is started with
+  // One run, in the child: `fathom run`'s arguments -> its exit code (exceptions: 1).
+  std::function<int(const std::vector<std::string>&)> run;
 };
 
 struct RunReport {
