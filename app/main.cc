@@ -22,7 +22,7 @@ const char* kUsage =
     "  render WORLD [opts]   run it and write PNG frames (and an mp4), no GPU needed (fathom render --help)\n"
     "  plugins [NAME]        list the plugins on the search path with their parameters\n"
     "  identify LOG --model URDF  identify added mass and damping from a log, write the model back (docs/sysid.md)\n"
-    "  sweep plan|run|collect|slurm  grids and Monte Carlo of runs, here or on Slurm (docs/sweeps.md)\n"
+    "  sweep plan|run|collect|slurm|compare  grids and Monte Carlo of runs, here or on Slurm (docs/sweeps.md)\n"
     "  vehicle MODEL         print a model's mass, thrusters, configuration matrix T and thrust limits\n"
     "  version               print the version\n\n"
     "exit codes: 0 ok, 2 bad input, 3 the simulation diverged, 4 a plugin failed while running, 1 internal error\n";

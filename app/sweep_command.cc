@@ -152,7 +152,10 @@ int CollectCommand(const std::vector<std::string>& args) {
   const CollectReport r = Collect(dir, plan);
   std::cerr << "[sweep] " << plan.name << ": " << r.runs << " runs: " << r.ok << " ok, " << r.failed << " failed, "
             << r.not_run << " not run -> " << dir << "/results.csv, summary.md"
-            << (r.files.size() > 2 ? ", " + std::to_string(r.files.size() - 2) + " plots in plots/" : "") << "\n";
+            << (r.files.size() > 2 ? ", " + std::to_string(r.files.size() - 2) + (r.files.size() == 3 ? " plot" : " plots") +
+                                         " in plots/"
+                                   : "")
+            << "\n";
   return kExitOk;
 }
 
