@@ -12,6 +12,7 @@ int RenderCommand(const std::vector<std::string>& args);
 int PluginsCommand(const std::vector<std::string>& args);
 int IdentifyCommand(const std::vector<std::string>& args);
 int PlotCommand(const std::vector<std::string>& args);
+int SweepCommand(const std::vector<std::string>& args);
 
 }  // namespace fathom
 

@@ -23,6 +23,7 @@ const char* kUsage =
     "  plugins [NAME]        list the plugins on the search path with their parameters\n"
     "  identify LOG --model URDF  identify added mass and damping from a log, write the model back (docs/sysid.md)\n"
     "  plot RUN_DIR          PNG figures of a run: top view, states vs references, tau, thrusters, cross-track\n"
+    "  sweep plan|run|collect|slurm|compare  grids and Monte Carlo of runs, here or on Slurm (docs/sweeps.md)\n"
     "  vehicle MODEL         print a model's mass, thrusters, configuration matrix T and thrust limits\n"
     "  version               print the version\n\n"
     "exit codes: 0 ok, 2 bad input, 3 the simulation diverged, 4 a plugin failed while running, 1 internal error\n";
@@ -44,12 +45,13 @@ int main(int argc, char** argv) {
     if (cmd == "plugins") return fathom::PluginsCommand(args);
     if (cmd == "identify") return fathom::IdentifyCommand(args);
     if (cmd == "plot") return fathom::PlotCommand(args);
+    if (cmd == "sweep") return fathom::SweepCommand(args);
     if (cmd == "version" || cmd == "--version") {
       std::cout << "fathom " << FATHOM_VERSION << "\n";
       return fathom::kExitOk;
     }
     std::cerr << "fathom: unknown command '" << cmd << "'"
-              << fathom::DidYouMean(cmd, {"run", "render", "identify", "plugins", "vehicle", "version", "help"}) << "\n"
+              << fathom::DidYouMean(cmd, {"run", "render", "identify", "plugins", "sweep", "vehicle", "version", "help"}) << "\n"
               << kUsage;
     return fathom::kExitBadInput;
   } catch (const fathom::InputError& e) {
