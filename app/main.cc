@@ -51,7 +51,7 @@ int main(int argc, char** argv) {
       return fathom::kExitOk;
     }
     std::cerr << "fathom: unknown command '" << cmd << "'"
-              << fathom::DidYouMean(cmd, {"run", "render", "identify", "plugins", "sweep", "vehicle", "version", "help"}) << "\n"
+              << fathom::DidYouMean(cmd, {"run", "render", "identify", "plot", "plugins", "sweep", "vehicle", "version", "help"}) << "\n"
               << kUsage;
     return fathom::kExitBadInput;
   } catch (const fathom::InputError& e) {
