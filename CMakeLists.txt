@@ -12,6 +12,17 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(FATHOM_BUILD_TESTS "Build the tests" ON)
 option(FATHOM_BUILD_BENCH "Build the benchmarks" ON)
+# libFuzzer targets (fuzz/, scripts/fuzz.sh): clang only, in a build directory
+# of its own, since everything in it is compiled with ASan, UBSan and coverage.
+option(FATHOM_FUZZ "Build the libFuzzer targets (clang; own build directory)" OFF)
+if(FATHOM_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "FATHOM_FUZZ needs clang (CXX=clang++ CC=clang cmake -DFATHOM_FUZZ=ON ...)")
+  endif()
+  add_compile_options(-g -fno-omit-frame-pointer -fsanitize=address,undefined,fuzzer-no-link
+                      -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 include(GNUInstallDirs)
 set(FATHOM_INSTALL_PLUGIN_DIR "${CMAKE_INSTALL_LIBDIR}/fathom/plugins")
@@ -56,7 +67,10 @@ add_library(fathom_sim STATIC
   sim/plugin_host.cc
   sim/plugin_loader.cc
   sim/rigid_body.cc
+  sim/run_length.cc
   sim/simulation.cc
+  sim/start_overlap.cc
+  sim/urdf_dom.cc
   sim/energy_ledger.cc
   sim/vehicle_model.cc
   sim/world_loader.cc)
@@ -130,6 +144,9 @@ add_subdirectory(render)
 add_subdirectory(sysid)
 if(FATHOM_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+if(FATHOM_FUZZ)
+  add_subdirectory(fuzz)
 endif()
 # The Python module `fathom` (pybind11; skipped, with a message, without
 # pybind11-dev / python3-dev): docs/python.md.

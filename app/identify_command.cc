@@ -107,6 +107,9 @@ int IdentifyCommand(const std::vector<std::string>& args) {
   if (!a.Has("model")) throw InputError("fathom identify: --model MODEL.urdf is required (the vehicle's URDF)");
   const std::string log_path = a.positionals[0];
   const std::string model = a.Get("model");
+  if (log_path.empty()) throw InputError("fathom identify: the LOG.csv path is empty");
+  if (model.empty()) throw InputError("fathom identify: --model: the path is empty: expected a URDF model file");
+  if (a.Has("out") && a.Get("out").empty()) throw InputError("fathom identify: --out: the path is empty");
 
   IdentifyOptions opt;
   try {
@@ -172,9 +175,10 @@ int IdentifyCommand(const std::vector<std::string>& args) {
   // The inputs must survive a --force replacement of the output directory.
   {
     std::error_code ec;
-    const fs::path out_abs = fs::weakly_canonical(fs::absolute(out), ec);
+    const fs::path out_abs = fs::weakly_canonical(fs::absolute(out, ec), ec);
+    if (ec) throw InputError("--out " + out.string() + ": cannot use it: " + ec.message());
     for (const std::string& in : {log_path, model}) {
-      const fs::path in_abs = fs::weakly_canonical(fs::absolute(in), ec);
+      const fs::path in_abs = fs::weakly_canonical(fs::absolute(in, ec), ec);
       const auto rel = in_abs.lexically_relative(out_abs);
       if (!rel.empty() && *rel.begin() != "..")
         throw InputError("--out " + out.string() + ": " + in +

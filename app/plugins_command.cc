@@ -20,6 +20,10 @@ int PluginsCommand(const std::vector<std::string>& argv) {
                  "the build tree and the install prefix).\n";
     return kExitOk;
   }
+  if (a.positionals.size() > 1)
+    throw InputError("fathom plugins: expected at most one NAME, got " + std::to_string(a.positionals.size()));
+  if (!a.positionals.empty() && a.positionals[0].empty())
+    throw InputError("fathom plugins: the NAME is empty: give a plugin name, or none to list them all");
   const std::string only = a.positionals.empty() ? "" : a.positionals[0];
   PluginLoader loader;
   std::cout << "search path:\n";

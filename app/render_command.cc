@@ -20,6 +20,7 @@
 #include "render/mission_renderer.h"
 #include "sim/error.h"
 #include "sim/plugin_loader.h"
+#include "sim/run_length.h"
 #include "sim/simulation.h"
 
 extern char** environ;
@@ -135,6 +136,7 @@ int RenderCommand(const std::vector<std::string>& argv) {
 
   PluginLoader loader;
   Simulation sim(setup.spec, &loader);
+  CheckRunLength(sim, setup.allow_long);
   render::MissionRenderer renderer(setup.spec, ro);
   PrepareRunDirectory(setup.dir, setup.force);
   sim.OpenLogs(setup.dir.string());

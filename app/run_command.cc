@@ -6,6 +6,7 @@
 #include "app/exit_codes.h"
 #include "app/run_common.h"
 #include "sim/plugin_loader.h"
+#include "sim/run_length.h"
 #include "sim/simulation.h"
 
 namespace fathom {
@@ -22,6 +23,7 @@ int RunCommand(const std::vector<std::string>& argv) {
   const RunSetup setup = PrepareRun(a, "run");
   PluginLoader loader;
   Simulation sim(setup.spec, &loader);
+  CheckRunLength(sim, setup.allow_long);
   PrepareRunDirectory(setup.dir, setup.force);
   sim.OpenLogs(setup.dir.string());
   return ExecuteRun(sim, setup);

@@ -114,6 +114,7 @@ const std::vector<OptionSpec>& RunOptionSpecs() {
       {"set", true, true, "override a world-file value: path=value (repeatable)"},
       {"quiet", false, false, "no progress line"},
       {"force", false, false, "replace an existing run directory"},
+      {"allow-long", false, false, "run a world of more than 1e9 physics steps (refused without it)"},
   };
   return kOptions;
 }
@@ -132,8 +133,17 @@ RunSetup PrepareRun(const ParsedArgs& a, const std::string& command) {
   if (a.Has("duration")) r.spec.duration = ParsePositiveSeconds("duration", a.Get("duration"));
   if (a.Has("seed")) r.spec.seed = ParseSeed(a.Get("seed"));
   r.dir = a.Has("out") ? fs::path(a.Get("out")) : fs::path("runs") / r.spec.name;
+  if (r.dir.empty()) throw InputError("option --out: the path is empty: expected a run directory");
+  {
+    // A symbolic-link loop or an unreadable parent: say so here, not as a filesystem exception later.
+    std::error_code ec;
+    (void)fs::status(r.dir, ec);
+    if (ec && ec != std::errc::no_such_file_or_directory)
+      throw InputError("option --out " + r.dir.string() + ": cannot use it: " + ec.message());
+  }
   r.force = a.Has("force");
   r.quiet = a.Has("quiet");
+  r.allow_long = a.Has("allow-long");
   return r;
 }
 

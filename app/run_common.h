@@ -15,7 +15,7 @@
 
 namespace fathom {
 
-// --out --duration --seed --set --quiet --force (without --help).
+// --out --duration --seed --set --quiet --force --allow-long (without --help).
 const std::vector<OptionSpec>& RunOptionSpecs();
 
 struct RunSetup {
@@ -23,6 +23,7 @@ struct RunSetup {
   std::filesystem::path dir;  // --out, default runs/<world-name>
   bool force = false;
   bool quiet = false;
+  bool allow_long = false;  // more than kMaxSteps physics steps (sim/run_length.h)
 };
 
 // Reads the one positional world file and the run options of `a`. `command`

@@ -69,7 +69,10 @@ int VehicleCommand(const std::vector<std::string>& argv) {
   if (a.positionals.size() != 1)
     throw InputError(std::string(a.positionals.empty() ? "missing" : "more than one") +
                      " MODEL: usage: fathom vehicle MODEL [--rows ROWS] [--thrusters KEY=VALUE ...]");
-  const std::string model_path = fs::absolute(a.positionals[0]).lexically_normal().string();
+  if (a.positionals[0].empty()) throw InputError("fathom vehicle: the MODEL path is empty: expected a URDF model file");
+  std::error_code ec;
+  const fs::path abs = fs::absolute(a.positionals[0], ec);
+  const std::string model_path = (ec ? fs::path(a.positionals[0]) : abs).lexically_normal().string();
   // The plugin as an allocator's thrusters plugin: commands in newtons.
   std::vector<std::pair<std::string, std::string>> params = {{"command", "thrust"}};
   if (a.Has("thrusters"))

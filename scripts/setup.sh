@@ -21,6 +21,7 @@ packages=(
   libceres-dev                          # fathom identify (system identification)
   libgsl-dev                            # tests: an independent reference ODE integrator (rk8pd)
   pybind11-dev python3-dev python3-numpy python3-pytest   # the Python module `fathom` (docs/python.md)
+  clang libclang-rt-14-dev              # scripts/fuzz.sh: libFuzzer, ASan, UBSan (.ci/run)
 )
 
 missing=()

@@ -10,6 +10,8 @@
 
 #include "sim/error.h"
 #include "sim/frames.h"
+#include "sim/run_length.h"
+#include "sim/start_overlap.h"
 
 namespace fathom {
 namespace {
@@ -63,7 +65,18 @@ std::shared_ptr<const Model> Model::Compile(const WorldSpec& spec, PluginLoader*
   std::shared_ptr<Model> m(new Model());
   m->spec_ = spec;
   const WorldSpec& w = m->spec_;
-  m->total_steps_ = static_cast<uint64_t>(std::llround(w.duration / w.step));
+  const double steps = std::round(w.duration / w.step);
+  if (!(steps <= static_cast<double>(kMaxStepsEver))) {
+    std::ostringstream msg;
+    msg << "<physics>: " << steps << " physics steps (duration " << w.duration << " s / step " << w.step
+        << " s) is more than any run can take (2^53 = " << static_cast<double>(kMaxStepsEver)
+        << ", where the step count stops being exact; at a nominal "
+        << 1e6 * kNominalSecondsPerVehicleStep << " us per vehicle step it would take about "
+        << ReadableSeconds(steps * kNominalSecondsPerVehicleStep * static_cast<double>(std::max<size_t>(1, w.vehicles.size())))
+        << "): lengthen the step or shorten the duration";
+    throw InputError(w.path, w.physics_line, msg.str());
+  }
+  m->total_steps_ = static_cast<uint64_t>(steps);
   if (m->total_steps_ == 0) throw InputError(w.path, 0, "the duration is shorter than one physics step");
   m->log_period_ = std::max<uint64_t>(1, static_cast<uint64_t>(std::llround(1.0 / (w.log_rate * w.step))));
 
@@ -174,8 +187,9 @@ std::shared_ptr<const Model> Model::Compile(const WorldSpec& spec, PluginLoader*
   uint64_t h = Fnv1a(w.path);
   const auto mix = [&](const std::string& s) { h = Fnv1a(s + '\x1f', h); };
   char buf[64];
-  std::snprintf(buf, sizeof buf, "%.17g %.17g %llu %d", w.step, w.log_rate,
-                static_cast<unsigned long long>(m->total_steps_), static_cast<int>(w.integrator));
+  std::snprintf(buf, sizeof buf, "%.17g %.17g %llu %d %d", w.step, w.log_rate,
+                static_cast<unsigned long long>(m->total_steps_), static_cast<int>(w.integrator),
+                static_cast<int>(w.contacts));
   mix(buf);
   const auto mix_plugin = [&](const PluginModel& p) {
     mix(p.scope);
@@ -190,6 +204,7 @@ std::shared_ptr<const Model> Model::Compile(const WorldSpec& spec, PluginLoader*
   }
   for (const PluginModel& p : m->world_plugins_) mix_plugin(p);
   m->fingerprint_ = h;
+  if (w.contacts) CheckStartOverlaps(*m);
   return m;
 }
 

@@ -9,6 +9,8 @@
 #include <filesystem>
 #include <set>
 
+#include <fathom/input_file.h>
+
 #include "sim/error.h"
 
 #ifndef FATHOM_BUILD_PLUGIN_DIR
@@ -46,15 +48,17 @@ std::vector<std::string> PluginLoader::DefaultSearchPath() {
       start = colon + 1;
     }
   }
-  if (*FATHOM_BUILD_PLUGIN_DIR && fs::is_directory(FATHOM_BUILD_PLUGIN_DIR)) out.push_back(FATHOM_BUILD_PLUGIN_DIR);
+  std::error_code ec;
+  if (*FATHOM_BUILD_PLUGIN_DIR && fs::is_directory(FATHOM_BUILD_PLUGIN_DIR, ec)) out.push_back(FATHOM_BUILD_PLUGIN_DIR);
   char exe[4096];
   const ssize_t n = readlink("/proc/self/exe", exe, sizeof exe - 1);
   if (n > 0) {
     exe[n] = '\0';
     const fs::path p = fs::path(exe).parent_path().parent_path() / "lib" / "fathom" / "plugins";
-    if (fs::is_directory(p)) out.push_back(p.string());
+    if (fs::is_directory(p, ec)) out.push_back(p.string());
   }
-  if (*FATHOM_INSTALL_PLUGIN_DIR && fs::is_directory(FATHOM_INSTALL_PLUGIN_DIR)) out.push_back(FATHOM_INSTALL_PLUGIN_DIR);
+  if (*FATHOM_INSTALL_PLUGIN_DIR && fs::is_directory(FATHOM_INSTALL_PLUGIN_DIR, ec))
+    out.push_back(FATHOM_INSTALL_PLUGIN_DIR);
   // Drop duplicates, keep order.
   std::vector<std::string> unique;
   std::set<std::string> seen;
@@ -79,14 +83,18 @@ std::string PluginLoader::Resolve(const std::string& file, const std::string& ba
   if (is_path) {
     fs::path p(file);
     if (p.is_relative()) p = fs::path(base_dir) / p;
-    if (!fs::is_regular_file(p)) throw InputError("plugin library not found: " + p.lexically_normal().string());
+    // dlopen opens it itself: only a regular file reaches it (a FIFO would block).
+    constexpr InputFileKind kPluginLibrary{"plugin library", 1024 * kMiB};
+    const std::string problem = CheckInputFile(p.lexically_normal().string(), kPluginLibrary);
+    if (!problem.empty()) throw InputError("plugin library " + p.lexically_normal().string() + ": " + problem);
     return p.lexically_normal().string();
   }
   std::string looked;
   for (const std::string& dir : search_path_) {
     for (const std::string& name : {"fathom_" + file + ".so", file + ".so", "lib" + file + ".so"}) {
       const fs::path p = fs::path(dir) / name;
-      if (fs::is_regular_file(p)) return p.string();
+      std::error_code ec;
+      if (fs::is_regular_file(p, ec)) return p.string();
     }
     looked += "\n  " + dir;
   }
@@ -155,7 +163,7 @@ std::vector<std::string> PluginLoader::Discover() const {
     std::error_code ec;
     std::vector<fs::path> files;
     for (const auto& e : fs::directory_iterator(dir, ec))
-      if (e.is_regular_file() && e.path().extension() == ".so") files.push_back(e.path());
+      if (e.is_regular_file(ec) && e.path().extension() == ".so") files.push_back(e.path());
     std::sort(files.begin(), files.end());
     for (const fs::path& p : files)
       if (names.insert(p.filename().string()).second) out.push_back(p.string());

@@ -107,6 +107,10 @@ RigidBody::RigidBody(const VehicleModel& model, btDiscreteDynamicsWorld* world, 
   body_->setGravity(btVector3(0, 0, 0));
 }
 
+void RigidBody::DisableContacts() {
+  body_->setCollisionFlags(body_->getCollisionFlags() | btCollisionObject::CF_NO_CONTACT_RESPONSE);
+}
+
 void RigidBody::MakePlanar() {
   // Bullet's factors are world-frame: no vertical motion, rotation about the vertical only.
   body_->setLinearFactor(btVector3(1, 1, 0));

@@ -53,6 +53,10 @@ class RigidBody {
   // the current nu.
   void ApplyAcceleration(const Vector6d& nu_dot, const Vector6d& nu);
 
+  // No contact response with other bodies (<physics contacts="false">):
+  // Bullet still detects overlaps, its solver ignores them.
+  void DisableContacts();
+
   // Constrain to surge, sway and yaw (world horizontal plane) for the planar mode.
   void MakePlanar();
   // Planar mode, after each Bullet step: puts the base frame back on its plane

@@ -21,6 +21,7 @@
 #include "sim/frames.h"
 #include "sim/plugin_host.h"
 #include "sim/rigid_body.h"
+#include "sim/sanity_bounds.h"
 
 namespace fathom {
 namespace {
@@ -28,11 +29,6 @@ namespace {
 namespace fs = std::filesystem;
 using math::Matrix6d;
 using marine::kStateNames;
-
-// Sanity bounds beyond which a run counts as diverged.
-constexpr double kMaxPosition = 1e6;         // m
-constexpr double kMaxLinearVelocity = 1e3;   // m/s
-constexpr double kMaxAngularVelocity = 1e3;  // rad/s
 
 // A saved state starts with these, then the model's fingerprint.
 constexpr char kStateMagic[8] = {'F', 'A', 'T', 'H', 'O', 'M', 'S', 'T'};
@@ -199,6 +195,7 @@ void Simulation::BuildBodies() {
                                           Eigen::Vector3d(vs.rpy.data()), Eigen::Vector3d(vs.uvw.data()),
                                           Eigen::Vector3d(vs.pqr.data()));
     if (vs.planar) v->body->MakePlanar();
+    if (!model_->spec().contacts) v->body->DisableContacts();
   }
 }
 
@@ -830,7 +827,7 @@ void Simulation::MarkContacts() {
   // takes this step with Bullet's contact solver (Euler). One vehicle alone
   // cannot touch anything: no broad phase then.
   for (auto& v : vehicles_) v->in_contact = false;
-  if (vehicles_.size() < 2 || spec().integrator != WorldSpec::Integrator::kRk4) return;
+  if (vehicles_.size() < 2 || spec().integrator != WorldSpec::Integrator::kRk4 || !spec().contacts) return;
   const btBroadphasePairArray& pairs = physics_->OverlappingPairs();
   for (int i = 0; i < pairs.size(); ++i) {
     const btBroadphaseProxy* pa = pairs[i].m_pProxy0;

@@ -9,9 +9,13 @@
 #include <assimp/Importer.hpp>
 #include <filesystem>
 #include <functional>
+#include <map>
+
+#include <fathom/input_file.h>
 
 #include "sim/error.h"
 #include "sim/frames.h"
+#include "sim/urdf_dom.h"
 #include "sim/xml_error.h"
 
 namespace fathom {
@@ -37,8 +41,9 @@ std::string ResolveMesh(const std::string& uri, const std::string& urdf_path) {
     // The package is the nearest ancestor folder of that name (ROS layout), or
     // the URDF's own folder when it is the package root.
     for (fs::path d = urdf_dir; !d.empty(); d = d.parent_path()) {
+      std::error_code ec;
       if (d.filename() == pkg) return (d / rel).string();
-      if (fs::is_directory(d / pkg)) return (d / pkg / rel).string();
+      if (fs::is_directory(d / pkg, ec)) return (d / pkg / rel).string();
       if (d == d.parent_path()) break;
     }
     return (urdf_dir / rel).string();
@@ -47,14 +52,15 @@ std::string ResolveMesh(const std::string& uri, const std::string& urdf_path) {
   return (p.is_relative() ? urdf_dir / p : p).lexically_normal().string();
 }
 
-void LoadMesh(Shape* s, const std::string& urdf_path) {
-  if (!fs::is_regular_file(s->mesh_path))
-    throw InputError(urdf_path, 0, "mesh file not found: " + s->mesh_path);
+void LoadMesh(Shape* s, const std::string& urdf_path, int line) {
+  // assimp opens the file itself: only a regular file within the bound reaches it.
+  const std::string problem = CheckInputFile(s->mesh_path, kMeshFile);
+  if (!problem.empty()) throw InputError(urdf_path, line, "mesh " + s->mesh_path + ": " + problem);
   Assimp::Importer importer;
   const aiScene* scene = importer.ReadFile(
       s->mesh_path, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_PreTransformVertices);
   if (!scene || !scene->mRootNode || scene->mNumMeshes == 0)
-    throw InputError(urdf_path, 0,
+    throw InputError(urdf_path, line,
                      "cannot read mesh " + s->mesh_path + ": " +
                          (*importer.GetErrorString() ? std::string(importer.GetErrorString())
                                                      : std::string("no meshes in it (corrupt or unsupported format)")));
@@ -69,11 +75,12 @@ void LoadMesh(Shape* s, const std::string& urdf_path) {
       if (mesh->mFaces[f].mNumIndices == 3)
         for (unsigned k = 0; k < 3; ++k) s->indices.push_back(base + mesh->mFaces[f].mIndices[k]);
   }
-  if (s->vertices.empty()) throw InputError(urdf_path, 0, "mesh " + s->mesh_path + " has no vertices");
+  if (s->vertices.empty()) throw InputError(urdf_path, line, "mesh " + s->mesh_path + " has no vertices");
 }
 
+// `mesh_lines`: the URDF lines of the <mesh> elements, by filename (for messages).
 Shape MakeShape(const urdf::GeometrySharedPtr& g, const urdf::Pose& origin, const Eigen::Isometry3d& T_base_link,
-                const std::string& link, const std::string& urdf_path) {
+                const std::string& link, const std::string& urdf_path, const std::map<std::string, int>& mesh_lines) {
   Shape s;
   s.link = link;
   s.pose = T_base_link * ToIso(origin);
@@ -101,7 +108,8 @@ Shape MakeShape(const urdf::GeometrySharedPtr& g, const urdf::Pose& origin, cons
       s.type = Shape::Type::kMesh;
       s.scale = Eigen::Vector3d(m->scale.x, m->scale.y, m->scale.z);
       s.mesh_path = ResolveMesh(m->filename, urdf_path);
-      LoadMesh(&s, urdf_path);
+      const auto line = mesh_lines.find(m->filename);
+      LoadMesh(&s, urdf_path, line == mesh_lines.end() ? 0 : line->second);
       break;
     }
   }
@@ -111,15 +119,22 @@ Shape MakeShape(const urdf::GeometrySharedPtr& g, const urdf::Pose& origin, cons
 }  // namespace
 
 VehicleModel LoadVehicleModel(const std::string& urdf_path) {
+  std::string xml;
+  const std::string problem = ReadInputFile(urdf_path, kModelFile, &xml);
+  if (!problem.empty()) throw InputError(urdf_path, 0, problem);
+  return LoadVehicleModelString(xml, urdf_path);
+}
+
+VehicleModel LoadVehicleModelString(const std::string& xml, const std::string& urdf_path) {
   VehicleModel vm;
-  vm.path = fs::absolute(urdf_path).lexically_normal().string();
+  std::error_code ec;
+  const fs::path abs = fs::absolute(urdf_path, ec);
+  vm.path = (ec ? fs::path(urdf_path) : abs).lexically_normal().string();
 
   // tinyxml2 first: line-numbered syntax errors, and the raw <gazebo> blocks.
   tinyxml2::XMLDocument doc;
-  if (doc.LoadFile(vm.path.c_str()) != tinyxml2::XML_SUCCESS) {
-    if (!fs::is_regular_file(vm.path)) throw InputError(vm.path, 0, "cannot read the model file");
+  if (doc.Parse(xml.c_str(), xml.size()) != tinyxml2::XML_SUCCESS)
     throw InputError(vm.path, doc.ErrorLineNum(), XmlErrorMessage(doc));
-  }
   const tinyxml2::XMLElement* robot = doc.RootElement();
   if (!robot || std::string(robot->Name()) != "robot")
     throw InputError(vm.path, robot ? robot->GetLineNum() : 0, "expected a URDF <robot> root element");
@@ -130,8 +145,16 @@ VehicleModel LoadVehicleModel(const std::string& urdf_path) {
     vm.gazebo_block_lines.push_back(marine::ElementLines(g));
   }
 
-  urdf::ModelInterfaceSharedPtr model = urdf::parseURDFFile(vm.path);
-  if (!model) throw InputError(vm.path, 0, "not a valid URDF model (urdfdom's message is above)");
+  // urdfdom on the same bytes (it would read the file again itself).
+  const urdf::ModelInterfaceSharedPtr model = ParseUrdf(xml, doc, vm.path);
+  std::map<std::string, int> mesh_lines;
+  const std::function<void(const tinyxml2::XMLElement*)> find_meshes = [&](const tinyxml2::XMLElement* e) {
+    for (const tinyxml2::XMLElement* c = e->FirstChildElement(); c; c = c->NextSiblingElement()) {
+      if (std::string(c->Name()) == "mesh" && c->Attribute("filename")) mesh_lines.emplace(c->Attribute("filename"), c->GetLineNum());
+      find_meshes(c);
+    }
+  };
+  find_meshes(robot);
   vm.name = model->getName();
   urdf::LinkConstSharedPtr root = model->getRoot();
   if (!root) throw InputError(vm.path, 0, "the URDF has no root link");
@@ -156,10 +179,10 @@ VehicleModel LoadVehicleModel(const std::string& urdf_path) {
           masses.push_back({in.mass, Ti.translation(), Ti.linear() * I * Ti.linear().transpose()});
         }
         for (const urdf::CollisionSharedPtr& c : link->collision_array)
-          if (c && c->geometry) vm.collisions.push_back(MakeShape(c->geometry, c->origin, T, link->name, vm.path));
+          if (c && c->geometry) vm.collisions.push_back(MakeShape(c->geometry, c->origin, T, link->name, vm.path, mesh_lines));
         for (const urdf::VisualSharedPtr& v : link->visual_array) {
           if (!v || !v->geometry) continue;
-          Shape s = MakeShape(v->geometry, v->origin, T, link->name, vm.path);
+          Shape s = MakeShape(v->geometry, v->origin, T, link->name, vm.path, mesh_lines);
           if (v->material) {
             const urdf::Color& col = v->material->color;
             s.rgba = Eigen::Vector4d(col.r, col.g, col.b, col.a);

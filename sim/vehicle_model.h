@@ -53,8 +53,14 @@ struct VehicleModel {
   std::vector<std::vector<int>> gazebo_block_lines;
 };
 
-// Throws InputError naming the file (and line for XML errors).
+// Throws InputError naming the file (and line for XML errors). The file is
+// read as <fathom/input_file.h> says (a regular file of at most 16 MiB, its
+// meshes at most 256 MiB each); an element urdfdom cannot read is an error
+// (sim/urdf_dom.h).
 VehicleModel LoadVehicleModel(const std::string& urdf_path);
+// The same from the file's text, as if read from `urdf_path` (meshes are
+// resolved relative to it): for tests and the fuzzers.
+VehicleModel LoadVehicleModelString(const std::string& xml, const std::string& urdf_path);
 
 // A link frame as the host gives it to plugins (fathom_link_info), body FRD
 // at the body origin: the link origin (m), the rotation link -> body FRD (the

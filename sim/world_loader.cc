@@ -5,14 +5,16 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
 #include <map>
 #include <optional>
 #include <set>
 #include <sstream>
 
 #include "sim/error.h"
+#include "sim/sanity_bounds.h"
+#include "sim/xml_comments.h"
 #include "sim/xml_error.h"
+#include <fathom/input_file.h>
 #include <fathom/text.h>
 
 namespace fathom {
@@ -91,6 +93,21 @@ class Checker {
       Fail(e, "<" + std::string(e->Name()) + " " + attr + ">: expected 3 numbers separated by spaces, got '" + v +
                   "'");
     for (int i = 0; i < 3; ++i) out[i] = xs[i];
+    return out;
+  }
+
+  // Vector3, each component within +-bound (a sanity bound of the running
+  // state, sim/sanity_bounds.h: a start beyond it would "diverge" at t = 0).
+  std::array<double, 3> BoundedVector3(const XMLElement* e, const char* attr, const char* const names[3],
+                                       double bound, const char* unit) const {
+    const std::array<double, 3> out = Vector3(e, attr);
+    for (int i = 0; i < 3; ++i)
+      if (std::fabs(out[i]) > bound) {
+        std::ostringstream m;
+        m << "<" << e->Name() << " " << attr << ">: |" << names[i] << "| = " << std::fabs(out[i]) << " " << unit
+          << " is beyond the sanity bound " << bound << " " << unit << " of a running vehicle";
+        Fail(e, m.str());
+      }
     return out;
   }
 
@@ -332,7 +349,9 @@ WorldSpec Parse(XMLDocument& doc, const std::string& path, const std::vector<Set
 
   WorldSpec w;
   std::optional<PluginSpec> water_current;
-  w.path = fs::absolute(path).lexically_normal().string();
+  std::error_code ec;
+  const fs::path abs = fs::absolute(path, ec);
+  w.path = (ec ? fs::path(path) : abs).lexically_normal().string();
   w.dir = fs::path(w.path).parent_path().string();
   ck.Attributes(root, {"name", "seed"}, {"name"});
   w.name = ck.Name(root, "name");
@@ -341,8 +360,16 @@ WorldSpec Parse(XMLDocument& doc, const std::string& path, const std::vector<Set
               {"physics", "water", "log", "render"});
 
   if (const XMLElement* e = root->FirstChildElement("physics")) {
-    ck.Attributes(e, {"step", "duration", "gravity", "integrator"});
+    ck.Attributes(e, {"step", "duration", "gravity", "integrator", "contacts"});
     ck.Children(e, {});
+    w.physics_line = e->GetLineNum();
+    if (const char* c = e->Attribute("contacts")) {
+      const std::string v = c;
+      if (v != "true" && v != "false")
+        ck.Fail(e, "<physics contacts>: expected 'true' (vehicles collide, the default) or 'false' (they pass "
+                   "through each other), got '" + v + "'");
+      w.contacts = v == "true";
+    }
     if (const char* in = e->Attribute("integrator")) {
       const std::string v = in;
       if (v == "rk4")
@@ -408,20 +435,24 @@ WorldSpec Parse(XMLDocument& doc, const std::string& path, const std::vector<Set
     fs::path model = v->Attribute("model");
     if (model.is_relative()) model = fs::path(w.dir) / model;
     vs.model = model.lexically_normal().string();
-    if (!fs::is_regular_file(vs.model))
-      ck.Fail(v, "<vehicle model>: model file not found: " + vs.model + " (paths are relative to the world file)");
+    if (!v->Attribute("model")[0]) ck.Fail(v, "<vehicle model>: the path is empty: expected a URDF model file");
+    const std::string problem = CheckInputFile(vs.model, kModelFile);
+    if (!problem.empty())
+      ck.Fail(v, "<vehicle model>: " + vs.model + ": " + problem + " (paths are relative to the world file)");
     ck.Children(v, {"pose", "velocity", "plugin"}, {"pose", "velocity"});
     if (const XMLElement* p = v->FirstChildElement("pose")) {
       ck.Attributes(p, {"xyz", "rpy"});
       ck.Children(p, {});
-      vs.xyz = ck.Vector3(p, "xyz");
+      static const char* const kXyz[3] = {"x", "y", "z"};
+      vs.xyz = ck.BoundedVector3(p, "xyz", kXyz, kMaxPosition, "m");
       vs.rpy = ck.Vector3(p, "rpy");
     }
     if (const XMLElement* p = v->FirstChildElement("velocity")) {
       ck.Attributes(p, {"uvw", "pqr"});
       ck.Children(p, {});
-      vs.uvw = ck.Vector3(p, "uvw");
-      vs.pqr = ck.Vector3(p, "pqr");
+      static const char* const kUvw[3] = {"u", "v", "w"}, *const kPqr[3] = {"p", "q", "r"};
+      vs.uvw = ck.BoundedVector3(p, "uvw", kUvw, kMaxLinearVelocity, "m/s");
+      vs.pqr = ck.BoundedVector3(p, "pqr", kPqr, kMaxAngularVelocity, "rad/s");
     }
     if (vs.planar && (vs.rpy[0] != 0 || vs.rpy[1] != 0 || vs.uvw[2] != 0 || vs.pqr[0] != 0 || vs.pqr[1] != 0))
       ck.Fail(v, "vehicle '" + vs.name + "' is planar: it must start level (roll = pitch = 0) with w = p = q = 0");
@@ -481,15 +512,18 @@ WorldSpec LoadWorldString(const std::string& xml, const std::string& path, const
   if (doc.Parse(xml.c_str(), xml.size()) != tinyxml2::XML_SUCCESS) {
     throw InputError(path, doc.ErrorLineNum(), XmlErrorMessage(doc));
   }
+  if (const int line = FindDoubleHyphenInComment(xml))
+    throw InputError(path, line,
+                     "'--' inside an XML comment, which XML forbids (strict XML parsers refuse the file): "
+                     "reword the comment");
   return Parse(doc, path, overrides);
 }
 
 WorldSpec LoadWorldFile(const std::string& path, const std::vector<SetOverride>& overrides) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, 0, "cannot read the world file");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return LoadWorldString(ss.str(), path, overrides);
+  std::string xml;
+  const std::string problem = ReadInputFile(path, kWorldFile, &xml);
+  if (!problem.empty()) throw InputError(path, 0, problem);
+  return LoadWorldString(xml, path, overrides);
 }
 
 }  // namespace fathom

@@ -74,6 +74,10 @@ struct WorldSpec {
   enum class Integrator { kRk4, kEuler };
   Integrator integrator = Integrator::kRk4;
   double gravity = 9.81;   // m/s^2, NED +z
+  // <physics contacts>: whether vehicles collide with each other (Bullet's
+  // contact solver, docs/physics.md "Contacts"). false: they pass through.
+  bool contacts = true;
+  int physics_line = 0;    // line of <physics>; 0 when the world has none
   double water_density = 1000.0;  // kg/m^3
   double log_rate = 20.0;  // Hz
   std::vector<VehicleSpec> vehicles;

@@ -2,12 +2,14 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <cctype>
 #include <cmath>
 #include <cstdlib>
-#include <fstream>
+#include <sstream>
 #include <optional>
 #include <stdexcept>
 
+#include <fathom/input_file.h>
 #include <fathom/marine/names.h>
 #include <fathom/text.h>
 
@@ -26,6 +28,15 @@ const std::array<std::string, 6>& TauNames() {
     return n;
   }();
   return kNames;
+}
+
+// A missing value in a log cell: nan, inf or infinity, any case, optional
+// sign (what loggers write for a dropped sample). Such rows are skipped and
+// counted; anything else must be a number (<fathom/text.h>).
+bool IsMissingValue(std::string s) {
+  if (!s.empty() && (s[0] == '+' || s[0] == '-')) s.erase(0, 1);
+  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return s == "nan" || s == "inf" || s == "infinity";
 }
 
 std::string Trim(const std::string& s) {
@@ -72,8 +83,15 @@ void ParseColumnMapping(const std::string& arg, std::map<std::string, std::strin
 
 LogData LoadLog(const std::string& path, const LogOptions& options, const std::array<bool, 8>& needed_state,
                 const std::array<bool, 6>& needed_tau) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path, 0, "cannot read the log");
+  std::string text;
+  const std::string problem = ReadInputFile(path, kLogFile, &text);
+  if (!problem.empty()) throw InputError(path, 0, problem);
+  return LoadLogText(text, path, options, needed_state, needed_tau);
+}
+
+LogData LoadLogText(const std::string& text, const std::string& path, const LogOptions& options,
+                    const std::array<bool, 8>& needed_state, const std::array<bool, 6>& needed_tau) {
+  std::istringstream in(text);
   std::string line;
   if (!std::getline(in, line) || Trim(line).empty()) throw InputError(path, 1, "empty log: expected a CSV header row");
   const std::vector<std::string> header = Split(line);
@@ -204,14 +222,10 @@ LogData LoadLog(const std::string& path, const LogOptions& options, const std::a
     bool finite = true;
     for (int c : used) {
       const std::string& s = f[c];
-      if (s.empty()) {
+      if (s.empty() || IsMissingValue(s)) {
         v[c] = NAN;
-      } else {
-        char* end = nullptr;
-        errno = 0;
-        v[c] = std::strtod(s.c_str(), &end);
-        if (end == s.c_str() || *end != '\0')
-          throw InputError(path, line_no, "column '" + header[c] + "': '" + s + "' is not a number");
+      } else if (!ParseNumber(s, &v[c])) {
+        throw InputError(path, line_no, "column '" + header[c] + "': '" + s + "' is not a number");
       }
       if (!std::isfinite(v[c])) finite = false;
     }

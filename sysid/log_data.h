@@ -58,8 +58,13 @@ struct LogData {
 
 // needed_state: entries of [u v w p q r roll pitch] that must be in the log;
 // needed_tau: wrench rows that are used. Others are read when present, else 0.
+// The file is read as <fathom/input_file.h> says (a regular file of at most
+// 256 MiB). Throws InputError with the path and line.
 LogData LoadLog(const std::string& path, const LogOptions& options, const std::array<bool, 8>& needed_state,
                 const std::array<bool, 6>& needed_tau);
+// The same from the log's text, as if read from `path` (tests, the fuzzer).
+LogData LoadLogText(const std::string& text, const std::string& path, const LogOptions& options,
+                    const std::array<bool, 8>& needed_state, const std::array<bool, 6>& needed_tau);
 
 // Parses "name=column" (throws std::invalid_argument naming the accepted names).
 void ParseColumnMapping(const std::string& arg, std::map<std::string, std::string>* map);

@@ -44,7 +44,8 @@ marine::ThrusterConfig ReadThrusters(const VehicleModel& model, const Params& pa
   marine::ThrusterOverrides o;
   for (const auto& [k, v] : params) o.Set(k, v);
   // Relative paths in params (a thrust table) resolve against the working directory.
-  o.base_dir = fs::current_path().string();
+  std::error_code ec;
+  o.base_dir = fs::current_path(ec).string();  // "" if the working directory is gone: paths stay relative
   try {
     return marine::ReadThrusterConfig(ModelView(model), o);
   } catch (const marine::ThrusterConfigError& e) {

@@ -1,5 +1,6 @@
 #include "sysid/urdf_writeback.h"
 
+#include <fathom/input_file.h>
 #include <tinyxml2.h>
 
 #include <algorithm>
@@ -363,8 +364,12 @@ void WriteIdentifiedUrdf(const std::string& src_urdf, const std::string& dst_urd
     if (!std::isfinite(value))
       throw std::invalid_argument("WriteIdentifiedUrdf: " + key + " = " + FormatDouble(value) + " is not finite");
   }
-  const fs::path src = fs::absolute(src_urdf).lexically_normal();
-  const fs::path dst = fs::absolute(dst_urdf).lexically_normal();
+  if (src_urdf.empty() || dst_urdf.empty())
+    throw InputError(std::string(src_urdf.empty() ? "the source" : "the output") + " model path is empty");
+  std::error_code ea, eb;
+  const fs::path src = fs::absolute(src_urdf, ea).lexically_normal();
+  const fs::path dst = fs::absolute(dst_urdf, eb).lexically_normal();
+  if (ea || eb) throw InputError((ea ? src_urdf : dst_urdf), 0, "cannot resolve the path: " + (ea ? ea : eb).message());
   const std::string file = src.string();
   {
     std::error_code e1, e2, e3;
@@ -374,13 +379,8 @@ void WriteIdentifiedUrdf(const std::string& src_urdf, const std::string& dst_urd
   }
 
   std::string text;
-  {
-    std::ifstream in(src, std::ios::binary);
-    std::ostringstream ss;
-    if (in) ss << in.rdbuf();
-    if (!in || !fs::is_regular_file(src)) throw InputError(file, 0, "cannot read the model file");
-    text = ss.str();
-  }
+  const std::string problem = ReadInputFile(file, kModelFile, &text);
+  if (!problem.empty()) throw InputError(file, 0, problem);
   XMLDocument doc;
   if (doc.Parse(text.data(), text.size()) != tinyxml2::XML_SUCCESS)
     throw InputError(file, doc.ErrorLineNum(), XmlErrorMessage(doc));

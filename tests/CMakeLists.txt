@@ -39,6 +39,7 @@ fathom_test(test_plugin_host sim/test_plugin_host.cc)
 fathom_test(test_model_state sim/test_model_state.cc)
 fathom_test(test_csv_log sim/test_csv_log.cc)
 fathom_test(test_contact sim/test_contact.cc)
+fathom_test(test_input_files sim/test_input_files.cc)
 fathom_test_plugin(test_nan_ctrl sim/plugins/nan_ctrl.cc)
 fathom_test_plugin(test_nan_env sim/plugins/nan_env.cc)
 fathom_test(test_output_checks sim/test_output_checks.cc)
@@ -93,3 +94,8 @@ add_test(NAME thesis_worlds
 add_test(NAME thesis_claims
   COMMAND bash ${CMAKE_SOURCE_DIR}/tests/integration/thesis_claims_test.sh $<TARGET_FILE:fathom> ${CMAKE_SOURCE_DIR}/worlds/thesis)
 set_tests_properties(thesis_claims PROPERTIES TIMEOUT 600)
+# Bad input files and values through the CLI (special files, empty paths, link
+# loops, dropped URDF elements, overlaps, hex floats, long runs): exit 2 and the message.
+add_test(NAME bad_inputs_cli
+  COMMAND ${CMAKE_COMMAND} -E env FATHOM=$<TARGET_FILE:fathom> SRC=${CMAKE_SOURCE_DIR}
+          bash ${CMAKE_SOURCE_DIR}/tests/integration/bad_inputs_test.sh)

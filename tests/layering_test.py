@@ -7,6 +7,7 @@
     sim
       <  render, sysid
       <  app
+    fuzz (the libFuzzer targets): the SDK, sim and sysid
     examples (out-of-tree plugins): the SDK only
 
 A file may include its own layer and the layers below it, nothing else:
@@ -46,11 +47,12 @@ LAYERS = {
     "app": {"sdk", "sim", "render", "sysid", "app"},
     "examples": {"sdk"},
     "python": {"sdk", "sim", "python"},
+    "fuzz": {"sdk", "sim", "sysid", "fuzz"},
 }
 # Top-level folders that are layers (the SDK is include/).
 FOLDER_LAYER = {"include": "sdk", "sim": "sim", "plugins": "plugins", "controllers": "controllers",
                 "render": "render", "sysid": "sysid", "app": "app", "examples": "examples",
-                "python": "python"}
+                "python": "python", "fuzz": "fuzz"}
 NOT_SCANNED = {"tests", "bench"}
 SOURCE_EXT = (".h", ".hh", ".hpp", ".hxx", ".inl", ".ipp", ".c", ".cc", ".cpp", ".cxx")
 INCLUDE = re.compile(r'^\s*#\s*include\s*([<"])([^>"]+)[>"]')

@@ -3,7 +3,11 @@
 // that one place accepts is never refused by another.
 //
 //   number:   optional surrounding whitespace (space, tab, CR, LF), then one
-//             strtod number that is finite ("1", "-2.5e3", " 3 "); nothing else.
+//             decimal number, [+-] digits [. digits] [(e|E) [+-] digits] (or
+//             with the digits only after the point: ".5"), that is finite
+//             ("1", "-2.5e3", " 3 "); nothing else: strtod's hexadecimal
+//             floats ("0x1p-10"), "inf", "infinity" and "nan" (in any case)
+//             and a value that overflows ("1e999") are not numbers.
 //   integer:  a number as above that is a whole value within +-2^31.
 //   numbers:  numbers separated by whitespace ("0 0 5"), each as above.
 //   DidYouMean: the closest candidate by case-insensitive edit distance, if it
@@ -23,16 +27,41 @@ namespace fathom {
 
 inline bool IsBlank(char c) { return c == ' ' || c == '\t' || c == '\n' || c == '\r'; }
 
+// The length of the decimal number at the start of `s` (the grammar above,
+// without the whitespace), or 0 when `s` does not start with one.
+inline size_t DecimalNumberLength(const char* s) {
+  const auto digit = [](char c) { return c >= '0' && c <= '9'; };
+  size_t i = 0;
+  if (s[i] == '+' || s[i] == '-') ++i;
+  size_t digits = 0;
+  while (digit(s[i])) ++i, ++digits;
+  if (s[i] == '.') {
+    ++i;
+    while (digit(s[i])) ++i, ++digits;
+  }
+  if (digits == 0) return 0;
+  if (s[i] == 'e' || s[i] == 'E') {
+    size_t j = i + 1;
+    if (s[j] == '+' || s[j] == '-') ++j;
+    if (!digit(s[j])) return 0;  // "1e", "1e+": not a number
+    while (digit(s[j])) ++j;
+    i = j;
+  }
+  return i;
+}
+
 // One number (see above). Returns false, leaving *out alone, otherwise.
 inline bool ParseNumber(const std::string& s, double* out) {
   const char* b = s.c_str();
   while (IsBlank(*b)) ++b;
-  if (*b == '\0') return false;
+  const size_t n = DecimalNumberLength(b);
+  if (n == 0) return false;
+  const char* e = b + n;
+  while (IsBlank(*e)) ++e;
+  if (static_cast<size_t>(e - s.c_str()) != s.size()) return false;  // more text (or a NUL) follows
   char* end = nullptr;
   const double v = std::strtod(b, &end);
-  if (end == b) return false;
-  while (IsBlank(*end)) ++end;
-  if (*end != '\0' || !std::isfinite(v)) return false;
+  if (end != b + n || !std::isfinite(v)) return false;
   *out = v;
   return true;
 }

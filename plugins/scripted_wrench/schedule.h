@@ -24,7 +24,9 @@
 //        phi_k = -pi k (k - 1) / K (low crest factor)
 //   <csv file offset interpolate="linear|hold"/>
 //        columns t,X,Y,Z,K,M,N (header row required); t is shifted by offset;
-//        outside the file's time span the segment contributes nothing
+//        outside the file's time span the segment contributes nothing. The
+//        file must be a regular file of at most 256 MiB (<fathom/input_file.h>:
+//        a FIFO or a device is refused at configure time, never read)
 // Times in s, frequencies in Hz, phases in rad. from defaults to 0, to to
 // forever (chirp needs a finite to).
 //

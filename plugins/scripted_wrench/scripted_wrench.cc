@@ -1,9 +1,10 @@
 // scripted_wrench: the manual is plugins/scripted_wrench/schedule.h.
+#include <fathom/input_file.h>
 #include <fathom/marine/names.h>
 #include <fathom/plugin.hpp>
 
 #include <filesystem>
-#include <fstream>
+#include <sstream>
 #include <set>
 
 #include "schedule.h"
@@ -189,8 +190,11 @@ class ScriptedWrench {
     const auto fail = [&](int line, const std::string& m) {
       throw ParamError("csv.file", g.Line("file"), path + (line > 0 ? ":" + std::to_string(line) : "") + ": " + m);
     };
-    std::ifstream in(path);
-    if (!in) fail(0, "cannot read the wrench file");
+    std::string text;
+    constexpr fathom::InputFileKind kWrenchFile{"wrench file", fathom::kMaxDataFileBytes};
+    const std::string problem = fathom::ReadInputFile(path, kWrenchFile, &text);
+    if (!problem.empty()) fail(0, problem);
+    std::istringstream in(text);
     std::string line;
     int n = 0;
     std::vector<std::string> expected = {"t"};  // t X Y Z K M N

@@ -18,7 +18,8 @@
 // Log columns rpm_1..rpm_n (RPM) and thrust_1..thrust_n (N) read the last two
 // (the host writes a log row before the actuate phase, so a row shows the
 // values that acted during the previous step).
-// The plugin must run at the physics rate (no rate= attribute).
+// The plugin must run at the physics rate: a rate= attribute is refused when
+// the world is loaded (exit 2), not when it runs.
 //
 // Example (the BlueROV2 Heavy, allocator working in newtons, 20 ms ESC delay):
 //   <vehicle name="rov" model="../models/bluerov2_heavy/bluerov2_heavy.urdf">
@@ -97,7 +98,13 @@ class Thrusters {
   }
 
   void Configure(const Params& params, fathom::Host& host) {
-    world_step_ = host.world().step;
+    const double world_step = host.world().step;
+    // The host zeroes "wrench" every step: skipping steps would drop the thrust.
+    if (std::fabs(host.period() - world_step) > 1e-9 * world_step)
+      throw ParamError("", 0,
+                       "thrusters must run at the physics rate (remove rate= from its <plugin>): it would step every " +
+                           fathom::FormatDouble(host.period()) + " s, the physics every " +
+                           fathom::FormatDouble(world_step) + " s");
     const fathom_vehicle_info* vehicle = host.vehicle();
     if (!vehicle) throw ParamError("", 0, "thrusters is a vehicle plugin: put it inside a <vehicle>");
     const std::string urdf_path = vehicle->model_path ? vehicle->model_path : "";
@@ -146,11 +153,6 @@ class Thrusters {
   }
 
   void Step(const fathom::StepInfo& info) {
-    // The host zeroes "wrench" every step: skipping steps would drop the thrust.
-    if (std::fabs(info.dt - world_step_) > 1e-9 * world_step_)
-      throw std::runtime_error("thrusters must run at the physics rate (remove rate= from its <plugin>): it steps every " +
-                               fathom::FormatDouble(info.dt) + " s, the physics every " +
-                               fathom::FormatDouble(world_step_) + " s");
     const marine::Vector6d w = bank_.Step(info.t, info.dt, cmd_);
     for (int k = 0; k < 6; ++k) wrench_[k] += w[k];
     for (int i = 0; i < bank_.size(); ++i) {
@@ -160,7 +162,6 @@ class Thrusters {
   }
 
  private:
-  double world_step_ = 0.0;
   marine::ThrusterBank bank_;
   const double* cmd_ = nullptr;
   double* wrench_ = nullptr;

@@ -282,7 +282,7 @@ TEST(DisturbancePlugin, RejectsBadInputNamingTheKey) {
   m = err(Rov() + "<disturbance wrench=\"0 0 0 0 1\"/>\n");  // host: 5 numbers
   EXPECT_NE(m.find("6 numbers"), std::string::npos) << m;
 
-  m = err(Rov("a") + Rov("b") + "<disturbance wrench=\"0 0 0 0 0 1\"/>\n");
+  m = err(Rov("a") + Rov("b", "xyz=\"5 0 2\"") + "<disturbance wrench=\"0 0 0 0 0 1\"/>\n");
   EXPECT_NE(m.find("missing 'vehicle'"), std::string::npos) << m;
   EXPECT_NE(m.find("'a', 'b'"), std::string::npos) << m;
 

@@ -365,7 +365,7 @@ TEST_F(RenderScene, MissingMeshIsAnErrorNamingTheFile) {
     FAIL() << "expected an InputError";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find(dir + "/hull_missing.stl"), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("not found"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("cannot read the mesh file: No such file or directory"), std::string::npos) << e.what();
   }
 }
 

@@ -11,6 +11,8 @@
 #include <Eigen/Geometry>
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "sim/error.h"
 #include "support/world_fixture.h"
 
@@ -308,6 +310,11 @@ std::string MeshUrdf(const std::string& filename, const std::string& scale = "1 
          R"(<collision><origin xyz="0 0 0.5"/><geometry><mesh filename=")" + filename + R"(" scale=")" + scale +
          R"("/></geometry></collision></link></robot>)";
 }
+// The line of MeshUrdf's <mesh> element.
+int MeshLine() {
+  const std::string u = MeshUrdf("x");
+  return 1 + static_cast<int>(std::count(u.begin(), u.begin() + static_cast<long>(u.find("<mesh")), '\n'));
+}
 
 TEST(VehicleModel, MeshCollisionLoadsItsVertices) {
   const std::string dir = testing::TempDir();
@@ -361,8 +368,9 @@ TEST(VehicleModel, MissingMeshNamesTheFile) {
   const std::string dir = testing::TempDir();
   const std::string urdf = Write(dir, "nomesh.urdf", MeshUrdf("meshes/hull.stl"));
   const std::string msg = ErrorOf([&] { LoadVehicleModel(urdf); });
-  EXPECT_CONTAINS(msg, urdf + ": ");
-  EXPECT_CONTAINS(msg, "mesh file not found: " + dir + "/meshes/hull.stl");
+  // The line of the <mesh> element, the mesh's path and why.
+  EXPECT_EQ(msg, urdf + ":" + std::to_string(MeshLine()) + ": mesh " + dir +
+                     "/meshes/hull.stl: cannot read the mesh file: No such file or directory");
 }
 
 TEST(VehicleModel, CorruptMeshIsAnError) {
@@ -374,13 +382,13 @@ TEST(VehicleModel, CorruptMeshIsAnError) {
   Write(dir, "bad.stl", bin);
   const std::string urdf = Write(dir, "bad.urdf", MeshUrdf("bad.stl"));
   const std::string msg = ErrorOf([&] { LoadVehicleModel(urdf); });
-  EXPECT_CONTAINS(msg, urdf + ": ");
+  EXPECT_CONTAINS(msg, urdf + ":" + std::to_string(MeshLine()) + ": ");
   EXPECT_CONTAINS(msg, "cannot read mesh " + dir + "/bad.stl");
   // And an OBJ of garbage text.
   Write(dir, "bad.obj", "this is not a mesh\n\x01\x02\x03\n");
   const std::string urdf2 = Write(dir, "bad2.urdf", MeshUrdf("bad.obj"));
   const std::string msg2 = ErrorOf([&] { LoadVehicleModel(urdf2); });
-  EXPECT_CONTAINS(msg2, urdf2 + ": ");
+  EXPECT_CONTAINS(msg2, urdf2 + ":" + std::to_string(MeshLine()) + ": ");
   EXPECT_CONTAINS(msg2, dir + "/bad.obj");
 }
 

@@ -551,13 +551,15 @@ TEST_F(WorldLoader, MissingModelFile) {
   EXPECT_CONTAINS(Error(R"(<world name="w">
   <vehicle name="rov" model="../models/nope.urdf"/>
 </world>)"),
-                  At(2) + "<vehicle model>: model file not found: " + dir_ +
-                      "/models/nope.urdf (paths are relative to the world file)");
+                  At(2) + "<vehicle model>: " + dir_ +
+                      "/models/nope.urdf: cannot read the model file: No such file or directory (paths are relative "
+                      "to the world file)");
   // A folder is not a model file.
   EXPECT_CONTAINS(Error(R"(<world name="w">
   <vehicle name="rov" model="../models"/>
 </world>)"),
-                  At(2) + "<vehicle model>: model file not found: " + dir_ + "/models");
+                  At(2) + "<vehicle model>: " + dir_ +
+                      "/models: is a directory; a model file must be a regular file of at most 16 MiB");
 }
 
 TEST_F(WorldLoader, PluginAttributesOfTheHost) {

@@ -510,7 +510,7 @@ TEST_F(UrdfWriteback, MalformedXmlNamesFileAndLine) {
   EXPECT_CONTAINS(InputErrorOf([&] { WriteIdentifiedUrdf((dir / "missing.urdf").string(), dst.string(), {}, ""); }),
                   (dir / "missing.urdf").string() + ": cannot read the model file");
   EXPECT_CONTAINS(InputErrorOf([&] { WriteIdentifiedUrdf(dir.string(), dst.string(), {}, ""); }),
-                  dir.string() + ": cannot read the model file");
+                  dir.string() + ": is a directory; a model file must be a regular file of at most 16 MiB");
   EXPECT_FALSE(fs::exists(dst));
 
   // The output folder does not exist.

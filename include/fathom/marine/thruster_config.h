@@ -60,6 +60,7 @@
 #ifndef FATHOM_MARINE_THRUSTER_CONFIG_H_
 #define FATHOM_MARINE_THRUSTER_CONFIG_H_
 
+#include <fathom/input_file.h>
 #include <fathom/marine/gazebo_block.h>
 #include <fathom/marine/thruster_model.h>
 #include <fathom/text.h>
@@ -477,12 +478,12 @@ class Reader {
       fs::path p = file;
       if (p.is_relative()) p = fs::path(InOverrides("table") ? o_.base_dir : fs::path(m_.path).parent_path().string()) / p;
       s.table_path = p.lexically_normal().string();
-      std::ifstream in(s.table_path, std::ios::binary);
-      if (!in) Fail("table", "cannot read the thrust table " + s.table_path);
-      std::stringstream ss;
-      ss << in.rdbuf();
+      std::string text;
+      constexpr InputFileKind kThrustTable{"thrust table", kMaxDataFileBytes};
+      const std::string problem = ReadInputFile(s.table_path, kThrustTable, &text);
+      if (!problem.empty()) Fail("table", s.table_path + ": " + problem);
       try {
-        s.table = MakeTableModel(ParseThrustTable(ss.str()), s.pwm_neutral);
+        s.table = MakeTableModel(ParseThrustTable(text), s.pwm_neutral);
       } catch (const std::invalid_argument& e) {
         Fail("table", s.table_path + ": " + e.what());
       }

@@ -67,6 +67,8 @@
 #ifndef FATHOM_MARINE_THRUSTER_MODEL_H_
 #define FATHOM_MARINE_THRUSTER_MODEL_H_
 
+#include <fathom/text.h>
+
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
@@ -447,9 +449,8 @@ inline ThrustTable ParseThrustTable(const std::string& text) {
                                   " cells, the header has " + std::to_string(header.size()));
     const auto number = [&](int k) {
       const std::string& cell = cells[static_cast<size_t>(k)];
-      char* end = nullptr;
-      const double v = std::strtod(cell.c_str(), &end);
-      if (cell.empty() || *end != '\0' || !std::isfinite(v))
+      double v = 0.0;
+      if (!ParseNumber(cell, &v))
         throw std::invalid_argument("line " + std::to_string(line_no) + ": column '" + header[static_cast<size_t>(k)] +
                                     "': expected a number, got '" + cell + "'");
       return v;
