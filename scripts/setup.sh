@@ -26,6 +26,7 @@ packages=(
   strace                                # tests: the installed fathom opens nothing in the source or build tree
   slurm-wlm munge        # fathom sweep slurm: the test starts its own single-node Slurm (docs/sweeps.md)
   python3-distributed    # fathom.sweep.run(plan, client=...) with a Dask client (docs/sweeps.md)
+  clang libclang-rt-14-dev              # scripts/fuzz.sh: libFuzzer, ASan, UBSan (.ci/run)
 )
 
 missing=()
