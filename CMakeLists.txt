@@ -12,6 +12,16 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(FATHOM_BUILD_TESTS "Build the tests" ON)
 option(FATHOM_BUILD_BENCH "Build the benchmarks" ON)
+# AddressSanitizer + UndefinedBehaviorSanitizer for everything (the CLI, the
+# plugins, the tests), in its own build folder: .ci/run builds build-asan with
+# it and runs the test suite there, leaks suppressed only inside third-party
+# libraries (.ci/lsan.supp). Any UB report halts (-fno-sanitize-recover). The
+# Python module is left out: it would need libasan preloaded into python3.
+option(FATHOM_SANITIZE "Build with -fsanitize=address,undefined (build-asan)" OFF)
+if(FATHOM_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer -g1)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 include(GNUInstallDirs)
 set(FATHOM_INSTALL_PLUGIN_DIR "${CMAKE_INSTALL_LIBDIR}/fathom/plugins")
@@ -98,6 +108,8 @@ add_executable(fathom
   app/render_command.cc
   app/run_command.cc
   app/run_common.cc
+  app/run_directory.cc
+  app/run_guard.cc
   app/vehicle_command.cc)
 fathom_layer(fathom app PRIVATE)  # "app/..."; sim, render, sysid come with the libraries it links
 target_link_libraries(fathom PRIVATE fathom_sim nlohmann_json::nlohmann_json)
@@ -132,5 +144,7 @@ if(FATHOM_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
 # The Python module `fathom` (pybind11; skipped, with a message, without
-# pybind11-dev / python3-dev): docs/python.md.
-add_subdirectory(python)
+# pybind11-dev / python3-dev): docs/python.md. Not in a sanitizer build.
+if(NOT FATHOM_SANITIZE)
+  add_subdirectory(python)
+endif()

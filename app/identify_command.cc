@@ -15,7 +15,7 @@
 #include "app/args.h"
 #include "app/commands.h"
 #include "app/exit_codes.h"
-#include "app/run_common.h"
+#include "app/run_directory.h"
 #include "render/plot.h"
 #include "sim/error.h"
 #include "sysid/identify.h"
@@ -184,7 +184,8 @@ int IdentifyCommand(const std::vector<std::string>& args) {
   // Identify first, then touch the output directory: a failed fit clobbers nothing.
   const IdentifyResult r = Identify(log, prior, opt);
   if (tty) std::fprintf(stderr, "\r%-90s\r", "");
-  PrepareRunDirectory(out, a.Has("force"), "identified.json");
+  RunDirectory dir(out, a.Has("force"), "identify", {log_path, model});
+  const fs::path written_in = dir.path();  // out itself, or the sibling of a replacement
 
   ReportContext ctx;
   ctx.log_path = log_path;
@@ -193,23 +194,32 @@ int IdentifyCommand(const std::vector<std::string>& args) {
   ctx.options = opt;
   ctx.command = "fathom identify";
   for (const std::string& s : args) ctx.command += " " + s;
-  const fs::path urdf_out = out / fs::path(model).filename();
-  ctx.urdf_out = urdf_out.string();
+  const std::string urdf_name = fs::path(model).filename().string();
+  const fs::path urdf_out = written_in / urdf_name;
+  ctx.urdf_out = (out / urdf_name).string();
+  dir.Register(urdf_name);
   WriteIdentifiedUrdf(model, urdf_out.string(), GzValues(r),
                       std::string(" Hydrodynamic coefficients identified by fathom identify (") +
                           StructureName(opt.structure) + ") from " + fs::path(log_path).filename().string() +
                           "; see identified.json next to this file. ");
   if (!a.Has("no-plots")) {
-    Plot((out / "fit.png").string(), r,
+    dir.Register("fit.png");
+    Plot((written_in / "fit.png").string(), r,
          std::string("fathom identify, ") + StructureName(opt.structure) + ": measured vs simulated", -1e300);
     ctx.plots.push_back("fit.png");
     if (std::isfinite(r.holdout_t0)) {
-      Plot((out / "fit_holdout.png").string(), r, "held-out tail (not used by the fit)", r.holdout_t0);
+      dir.Register("fit_holdout.png");
+      Plot((written_in / "fit_holdout.png").string(), r, "held-out tail (not used by the fit)", r.holdout_t0);
       ctx.plots.push_back("fit_holdout.png");
     }
   }
-  WriteIdentifiedJson((out / "identified.json").string(), r, ctx);
-  WriteReportMarkdown((out / "report.md").string(), r, ctx);
+  dir.Register("identified.json");
+  WriteIdentifiedJson((written_in / "identified.json").string(), r, ctx);
+  dir.Register("report.md");
+  WriteReportMarkdown((written_in / "report.md").string(), r, ctx);
+  // Every file is written: only now does the result replace an earlier one.
+  const std::string warning = dir.Commit();
+  if (!warning.empty()) std::fprintf(stderr, "fathom: warning: %s\n", warning.c_str());
 
   if (!quiet) {
     std::printf("%-12s %14s %12s %30s %12s\n", "parameter", "value", "std error", "95 % interval", "model file");

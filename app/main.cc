@@ -5,6 +5,7 @@
 
 #include "app/commands.h"
 #include "app/exit_codes.h"
+#include "app/run_guard.h"
 #include "app/vehicle_command.h"
 #include "sim/error.h"
 #include <fathom/text.h>
@@ -24,11 +25,14 @@ const char* kUsage =
     "  identify LOG --model URDF  identify added mass and damping from a log, write the model back (docs/sysid.md)\n"
     "  vehicle MODEL         print a model's mass, thrusters, configuration matrix T and thrust limits\n"
     "  version               print the version\n\n"
-    "exit codes: 0 ok, 2 bad input, 3 the simulation diverged, 4 a plugin failed while running, 1 internal error\n";
+    "exit codes: 0 ok, 2 bad input, 3 the simulation diverged, 4 a plugin failed, crashed, hung or called exit(),\n"
+    "  5 an output could not be written, 130/143 stopped by SIGINT/SIGTERM, 1 internal error (README, Exit codes)\n";
 
 }  // namespace
 
 int main(int argc, char** argv) {
+  // A plugin that crashes or calls exit() is named, even while a world loads.
+  fathom::InstallCrashHandlers();
   std::vector<std::string> args(argv + 1, argv + argc);
   if (args.empty() || args[0] == "help" || args[0] == "--help" || args[0] == "-h") {
     std::cout << kUsage;
@@ -53,8 +57,14 @@ int main(int argc, char** argv) {
   } catch (const fathom::InputError& e) {
     std::cerr << "fathom: error: " << e.what() << "\n";
     return fathom::kExitBadInput;
+  } catch (const fathom::OutputError& e) {
+    std::cerr << "fathom: error: " << e.what() << "\n";
+    return fathom::kExitWriteFailed;
   } catch (const std::exception& e) {
     std::cerr << "fathom: internal error: " << e.what() << "\n";
+    return fathom::kExitInternal;
+  } catch (...) {
+    std::cerr << "fathom: internal error: an exception that is not a std::exception\n";
     return fathom::kExitInternal;
   }
 }

@@ -136,11 +136,13 @@ int RenderCommand(const std::vector<std::string>& argv) {
   PluginLoader loader;
   Simulation sim(setup.spec, &loader);
   render::MissionRenderer renderer(setup.spec, ro);
-  PrepareRunDirectory(setup.dir, setup.force);
-  sim.OpenLogs(setup.dir.string());
-  renderer.Start(setup.dir.string());
-  const int code = ExecuteRun(sim, setup, [&] { renderer.AfterStep(sim); });
-  const render::RenderStats st = renderer.Finish();
+  const std::unique_ptr<RunDirectory> dir = MakeRunDirectory(sim, setup);
+  OpenRunLogs(sim, *dir);
+  renderer.Start(dir->path().string(), [&](const std::string& file) { dir->Register(file); });
+  render::RenderStats st;
+  const fs::path written_in = dir->path();  // the frames move with the directory when it replaces a run
+  const int code = ExecuteRun(sim, setup, *dir, [&] { renderer.AfterStep(sim); }, [&] { st = renderer.Finish(); });
+  const fs::path frames = dir->path() / "frames";
   const double wall = st.wall_s;
   if (!setup.quiet && st.drawn > 0) {
     const double n = static_cast<double>(st.drawn);
@@ -152,22 +154,23 @@ int RenderCommand(const std::vector<std::string>& argv) {
                  st.frames, renderer.cameras().size(), renderer.cameras().size() == 1 ? "" : "s", ro.width,
                  ro.height, renderer.gl_description().c_str(), wall, n / wall, 1e3 * st.draw_s / n,
                  1e3 * st.readback_s / n, 1e3 * st.encode_s / n, 1e3 * (st.blocked_s + st.flush_s) / n,
-                 1e3 * other / n, (setup.dir / "frames").string().c_str());
+                 1e3 * other / n, frames.string().c_str());
   }
   if (a.Has("video")) {
     if (ffmpeg.empty()) {
       std::cerr << "fathom: no video: ffmpeg is not installed (Debian: apt-get install ffmpeg); the frames are in "
-                << (setup.dir / "frames").string() << "\n";
+                << frames.string() << "\n";
     } else {
       const auto& cams = renderer.cameras();
       for (size_t c = 0; c < cams.size(); ++c) {
         fs::path file = video;
         if (cams.size() > 1)
           file = file.parent_path() / (file.stem().string() + "_" + cams[c].name + file.extension().string());
-        const int rc = AssembleVideo(ffmpeg, renderer.frame_dirs()[c], ro.fps, file.string());
+        const fs::path frame_dir = dir->path() / fs::path(renderer.frame_dirs()[c]).lexically_relative(written_in);
+        const int rc = AssembleVideo(ffmpeg, frame_dir.string(), ro.fps, file.string());
         if (rc != 0) {
           std::cerr << "fathom: ffmpeg failed (exit status " << rc << ") writing " << file.string()
-                    << "; the frames are in " << renderer.frame_dirs()[c] << "\n";
+                    << "; the frames are in " << frame_dir.string() << "\n";
           if (code == kExitOk) return kExitInternal;
         } else if (!setup.quiet) {
           std::cerr << "[fathom] video -> " << file.string() << "\n";

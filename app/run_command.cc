@@ -1,4 +1,5 @@
 // fathom run WORLD [--out DIR] [--duration S] [--seed N] [--set path=value ...] [--quiet] [--force]
+//                  [--plugin-timeout S]
 #include <iostream>
 
 #include "app/args.h"
@@ -22,9 +23,9 @@ int RunCommand(const std::vector<std::string>& argv) {
   const RunSetup setup = PrepareRun(a, "run");
   PluginLoader loader;
   Simulation sim(setup.spec, &loader);
-  PrepareRunDirectory(setup.dir, setup.force);
-  sim.OpenLogs(setup.dir.string());
-  return ExecuteRun(sim, setup);
+  const std::unique_ptr<RunDirectory> dir = MakeRunDirectory(sim, setup);
+  OpenRunLogs(sim, *dir);
+  return ExecuteRun(sim, setup, *dir);
 }
 
 }  // namespace fathom

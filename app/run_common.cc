@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <csignal>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -12,6 +13,7 @@
 #include <fathom/marine/names.h>
 
 #include "app/exit_codes.h"
+#include "app/run_guard.h"
 #include "sim/atomic_file.h"
 #include "sim/error.h"
 #include "sim/world_loader.h"
@@ -113,7 +115,9 @@ const std::vector<OptionSpec>& RunOptionSpecs() {
       {"seed", true, false, "world seed, overrides <world seed>"},
       {"set", true, true, "override a world-file value: path=value (repeatable)"},
       {"quiet", false, false, "no progress line"},
-      {"force", false, false, "replace an existing run directory"},
+      {"force", false, false, "replace an earlier run directory of fathom's (only one it made, only its files)"},
+      {"plugin-timeout", true, false, "stop when one plugin callback runs longer than this, s of wall time "
+                                      "(default 10, 0 = no limit)"},
   };
   return kOptions;
 }
@@ -134,31 +138,24 @@ RunSetup PrepareRun(const ParsedArgs& a, const std::string& command) {
   r.dir = a.Has("out") ? fs::path(a.Get("out")) : fs::path("runs") / r.spec.name;
   r.force = a.Has("force");
   r.quiet = a.Has("quiet");
+  if (a.Has("plugin-timeout")) r.plugin_timeout = ParseOptionNumber("plugin-timeout", a.Get("plugin-timeout"), 0.0, 1e9);
   return r;
 }
 
-void PrepareRunDirectory(const fs::path& dir, bool force, const std::string& marker) {
-  std::error_code ec;
-  if (fs::exists(dir)) {
-    if (!fs::is_directory(dir)) throw InputError(dir.string() + ": exists and is not a directory");
-    const bool empty = fs::is_empty(dir);
-    if (!empty && !force)
-      throw InputError("output directory " + dir.string() +
-                       " exists already: pass --force to replace it, or --out to write elsewhere");
-    if (!empty) {
-      // Replace only what looks like a fathom run, never an arbitrary folder.
-      if (!fs::exists(dir / marker))
-        throw InputError("output directory " + dir.string() + " is not empty and holds no " + marker +
-                         ": refusing to replace it even with --force");
-      fs::remove_all(dir, ec);
-      if (ec) throw InputError(dir.string() + ": cannot remove: " + ec.message());
-    }
-  }
-  fs::create_directories(dir, ec);
-  if (ec) throw InputError(dir.string() + ": cannot create the run directory: " + ec.message());
+std::unique_ptr<RunDirectory> MakeRunDirectory(const Simulation& sim, const RunSetup& setup) {
+  std::vector<fs::path> inputs = {sim.spec().path};
+  for (const VehicleEntry& v : sim.model().vehicles()) inputs.emplace_back(v.spec.model);
+  return std::make_unique<RunDirectory>(setup.dir, setup.force, "run", inputs);
 }
 
-int ExecuteRun(Simulation& sim, const RunSetup& setup, const std::function<void()>& after_step) {
+void OpenRunLogs(Simulation& sim, RunDirectory& dir) {
+  for (int i = 0; i < sim.num_vehicles(); ++i) dir.Register(sim.vehicle_name(i) + ".csv");
+  dir.Register("summary.json");
+  sim.OpenLogs(dir.path().string());
+}
+
+int ExecuteRun(Simulation& sim, const RunSetup& setup, RunDirectory& dir, const std::function<void()>& after_step,
+               const std::function<void()>& before_summary) {
   const WorldSpec& spec = sim.spec();
   const bool progress = !setup.quiet && isatty(STDERR_FILENO);
   const auto t0 = std::chrono::steady_clock::now();
@@ -172,38 +169,78 @@ int ExecuteRun(Simulation& sim, const RunSetup& setup, const std::function<void(
                  spec.duration, 100.0 * t / spec.duration, wall > 0 ? t / wall : 0.0);
     std::fflush(stderr);
   };
+  const std::string previous =
+      dir.replacing() ? " (the previous run in " + dir.target().string() + " is unchanged)" : std::string();
   RunStats stats;
   int code = kExitOk;
   std::string status = "ok", message;
-  try {
-    stats = sim.Run(progress ? std::function<void(double)>(report) : std::function<void(double)>(), after_step);
-  } catch (const DivergedError& e) {
-    status = "diverged";
-    message = e.what();
-    code = kExitDiverged;
-  } catch (const PluginRuntimeError& e) {
-    status = "plugin_failed";
-    message = e.what();
-    code = kExitPluginFailed;
+  const auto fail = [&](const std::string& s, const std::string& m, int c) {
+    if (code != kExitOk) return;  // the first failure is the one reported
+    status = s;
+    message = m;
+    code = c;
+  };
+  {
+    RunGuard guard(sim, dir.path(), previous, setup.plugin_timeout);
+    try {
+      stats = sim.Run(progress ? std::function<void(double)>(report) : std::function<void(double)>(), after_step,
+                      RunGuard::stop_flag());
+    } catch (const DivergedError& e) {
+      fail("diverged", e.what(), kExitDiverged);
+    } catch (const PluginRuntimeError& e) {
+      fail("plugin_failed", e.what(), kExitPluginFailed);
+    } catch (const OutputError& e) {
+      fail("write_failed", e.what(), kExitWriteFailed);
+    }
+    if (code != kExitOk) {
+      stats.steps = std::min(sim.step_count(), sim.total_steps());
+      stats.sim_time = static_cast<double>(stats.steps) * spec.step;
+      stats.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    }
+    if (stats.stopped_by != 0) {
+      char buf[160];
+      std::snprintf(buf, sizeof buf, "interrupted by %s at t=%.9g s of %.9g s",
+                    stats.stopped_by == SIGINT ? "SIGINT" : stats.stopped_by == SIGTERM ? "SIGTERM" : "a signal",
+                    stats.sim_time, spec.duration);
+      fail("interrupted", buf, 128 + stats.stopped_by);
+    }
+    if (progress) std::fprintf(stderr, "\r\033[K");
+    try {
+      if (before_summary) before_summary();
+    } catch (const OutputError& e) {
+      fail("write_failed", e.what(), kExitWriteFailed);
+    }
+    try {
+      sim.FlushLogs();
+    } catch (const OutputError& e) {
+      fail("write_failed", e.what(), kExitWriteFailed);
+    }
+    try {
+      WriteSummary(dir.path().string(), sim, stats, status, message);
+    } catch (const OutputError& e) {
+      if (code == kExitOk) message = e.what();
+      std::cerr << "fathom: " << e.what() << "\n";
+      if (code == kExitOk) code = kExitWriteFailed;
+    }
   }
   if (code != kExitOk) {
-    stats.steps = std::min(sim.step_count(), sim.total_steps());
-    stats.sim_time = static_cast<double>(stats.steps) * spec.step;
-    stats.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  }
-  if (progress) std::fprintf(stderr, "\r\033[K");
-  sim.FlushLogs();
-  WriteSummary(setup.dir.string(), sim, stats, status, message);
-  if (code != kExitOk) {
-    std::cerr << "fathom: " << (code == kExitDiverged ? "the simulation diverged: " : "") << message
-              << "\nfathom: partial output kept in " << setup.dir.string() << "\n";
+    if (status != "ok" || code != kExitWriteFailed)
+      std::cerr << "fathom: " << (code == kExitDiverged ? "the simulation diverged: " : "") << message << "\n";
+    std::cerr << "fathom: partial output kept in " << dir.path().string() << previous << "\n";
     return code;
+  }
+  try {
+    const std::string warning = dir.Commit();
+    if (!warning.empty()) std::cerr << "fathom: warning: " << warning << "\n";
+  } catch (const OutputError& e) {
+    std::cerr << "fathom: " << e.what() << "\nfathom: the new run is in " << dir.path().string() << "\n";
+    return kExitWriteFailed;
   }
   if (!setup.quiet)
     std::fprintf(stderr, "[fathom] %s: %.3g s simulated in %.3g s (%.0fx real time, %.0f steps/s) -> %s\n",
                  spec.name.c_str(), stats.sim_time, stats.wall_time,
                  stats.wall_time > 0 ? stats.sim_time / stats.wall_time : 0.0,
-                 stats.wall_time > 0 ? stats.steps / stats.wall_time : 0.0, setup.dir.string().c_str());
+                 stats.wall_time > 0 ? stats.steps / stats.wall_time : 0.0, dir.target().string().c_str());
   return kExitOk;
 }
 

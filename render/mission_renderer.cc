@@ -141,15 +141,22 @@ std::string MissionRenderer::gl_description() const {
          "x MSAA";
 }
 
-void MissionRenderer::Start(const std::string& out_dir) {
+void MissionRenderer::Start(const std::string& out_dir, std::function<void(const std::string&)> on_create) {
   dirs_.clear();
+  rel_dirs_.clear();
+  on_create_ = std::move(on_create);
   const fs::path base = fs::path(out_dir) / "frames";
+  if (on_create_) on_create_("frames/");
   for (const CameraSettings& c : options_.cameras) {
-    const fs::path d = options_.cameras.size() == 1 ? base : base / c.name;
+    const bool one = options_.cameras.size() == 1;
+    const fs::path d = one ? base : base / c.name;
+    const std::string rel = one ? "frames/" : "frames/" + c.name + "/";
+    if (on_create_ && !one) on_create_(rel);
     std::error_code ec;
     fs::create_directories(d, ec);
-    if (ec) throw InputError(d.string() + ": cannot create the frame folder: " + ec.message());
+    if (ec) throw OutputError(d.string() + ": cannot create the frame folder: " + ec.message());
     dirs_.push_back(d.string());
+    rel_dirs_.push_back(rel);
   }
 }
 
@@ -241,6 +248,7 @@ void MissionRenderer::RenderFrame(const Simulation& sim, size_t index, double t)
     ++stats_.drawn;
     char name[32];
     std::snprintf(name, sizeof name, "frame_%05zu.png", index);
+    if (on_create_) on_create_(rel_dirs_[c] + name);
     writer_->Submit((fs::path(dirs_[c]) / name).string(), options_.width, options_.height, std::move(buffer));
   }
   last_ = Clock::now();

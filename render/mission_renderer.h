@@ -19,6 +19,7 @@
 
 #include <chrono>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -81,7 +82,10 @@ class MissionRenderer {
   ~MissionRenderer();
 
   // Creates the frame folders under `out_dir`. Call once, before the first step.
-  void Start(const std::string& out_dir);
+  // `on_create`, when given, is told each folder ("frames/", "frames/NAME/")
+  // and frame file ("frames/frame_00000.png"), relative to `out_dir`, before
+  // it is created: the run directory's manifest (app/run_directory.h).
+  void Start(const std::string& out_dir, std::function<void(const std::string&)> on_create = {});
   // Call after each Simulation::Step(): samples the trail and draws the frames
   // whose time has come.
   void AfterStep(const Simulation& sim);
@@ -101,6 +105,8 @@ class MissionRenderer {
   size_t frames_ = 0, next_frame_ = 0;
   uint64_t trail_period_ = 100;
   std::vector<std::string> dirs_;
+  std::vector<std::string> rel_dirs_;  // dirs_ relative to out_dir, ending in '/'
+  std::function<void(const std::string&)> on_create_;
   std::vector<double> radius_;
   std::vector<std::vector<Eigen::Vector3d>> trails_;
   std::unique_ptr<GlContext> context_;

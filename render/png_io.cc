@@ -9,6 +9,8 @@
 #include <memory>
 #include <stdexcept>
 
+#include "sim/error.h"
+
 namespace fathom::render {
 
 namespace {
@@ -28,24 +30,34 @@ void PngWarning(png_structp, png_const_charp) {}
 
 void WritePng(const std::string& path, int width, int height, const uint8_t* rgba, bool bottom_up,
               const PngOptions& options) {
+  const std::string tmp = path + ".tmp";
   File file;
-  file.f = std::fopen(path.c_str(), "wb");
-  if (!file.f) throw std::runtime_error("cannot write " + path + ": " + std::strerror(errno));
+  file.f = std::fopen(tmp.c_str(), "wb");
+  if (!file.f) throw OutputError(path + ": cannot write " + tmp + ": " + std::strerror(errno));
+  // Any failure below: drop the temporary, name the file and the reason.
+  const auto fail = [&](const std::string& why) {
+    if (file.f) std::fclose(file.f);
+    file.f = nullptr;
+    std::remove(tmp.c_str());
+    throw OutputError(path + ": cannot write " + tmp + ": " + why);
+  };
   std::string error;
   png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, &error, PngError, PngWarning);
   png_infop info = png ? png_create_info_struct(png) : nullptr;
   if (!png || !info) {
     png_destroy_write_struct(&png, nullptr);
-    throw std::runtime_error("cannot write " + path + ": out of memory");
+    fail("out of memory");
   }
   std::vector<png_bytep> rows(static_cast<size_t>(height));
   for (int y = 0; y < height; ++y) {
     const int src = bottom_up ? height - 1 - y : y;
     rows[y] = const_cast<png_bytep>(rgba + static_cast<size_t>(src) * width * 4);
   }
+  errno = 0;
   if (setjmp(png_jmpbuf(png))) {
+    const int err = errno;
     png_destroy_write_struct(&png, &info);
-    throw std::runtime_error("cannot write " + path + ": " + error);
+    fail(err ? std::string(std::strerror(err)) : error);
   }
   png_init_io(png, file.f);
   png_set_IHDR(png, info, width, height, 8, PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT,
@@ -58,8 +70,15 @@ void WritePng(const std::string& path, int width, int height, const uint8_t* rgb
   png_write_image(png, rows.data());
   png_write_end(png, nullptr);
   png_destroy_write_struct(&png, &info);
-  if (std::fflush(file.f) != 0 || std::ferror(file.f))
-    throw std::runtime_error("cannot write " + path + ": " + std::strerror(errno));
+  if (std::fflush(file.f) != 0 || std::ferror(file.f)) fail(std::strerror(errno ? errno : EIO));
+  const int rc = std::fclose(file.f);
+  file.f = nullptr;
+  if (rc != 0) fail(std::strerror(errno));
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    const int err = errno;
+    std::remove(tmp.c_str());
+    throw OutputError(path + ": cannot replace the file by " + tmp + ": " + std::strerror(err));
+  }
 }
 
 std::vector<uint8_t> ReadPngRgb(const std::string& path, int* width, int* height) {

@@ -19,7 +19,10 @@ struct PngOptions {
 
 // Writes width x height RGBA pixels (alpha dropped) as an 8-bit RGB PNG.
 // `bottom_up`: the first row in memory is the image's bottom one (OpenGL's
-// order). Throws std::runtime_error naming the file on failure.
+// order). The image goes to `path`.tmp, renamed to `path` once every byte is
+// written and the file closed: a reader (or a crash) never leaves half a PNG
+// under its name. Throws fathom::OutputError naming the file and the OS error
+// (the temporary removed, an earlier `path` untouched).
 void WritePng(const std::string& path, int width, int height, const uint8_t* rgba, bool bottom_up,
               const PngOptions& options = {});
 

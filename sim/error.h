@@ -34,6 +34,13 @@ class PluginRuntimeError : public std::runtime_error {
   explicit PluginRuntimeError(const std::string& message) : std::runtime_error(message) {}
 };
 
+// An output (log, summary, frame, identify result) could not be written: the
+// message names the file and the operating system's reason. Exit code 5.
+class OutputError : public std::runtime_error {
+ public:
+  explicit OutputError(const std::string& message) : std::runtime_error(message) {}
+};
+
 }  // namespace fathom
 
 #endif  // FATHOM_SIM_ERROR_H_

@@ -13,6 +13,7 @@
 #include "sim/bus.h"
 #include "sim/error.h"
 #include "sim/frames.h"
+#include "sim/plugin_call.h"
 
 namespace fathom {
 namespace {
@@ -33,7 +34,8 @@ PluginInstance::PluginInstance(const Model& model, const PluginModel& plugin, Pl
       plugin_(plugin),
       vehicle_(plugin.vehicle >= 0 ? &model.vehicles()[static_cast<size_t>(plugin.vehicle)] : nullptr),
       env_(env),
-      desc_(plugin.library->desc) {
+      desc_(plugin.library->desc),
+      label_(plugin.Label(vehicle_ ? vehicle_->spec.name : std::string())) {
   std::memset(&host_, 0, sizeof host_);
   host_.struct_size = sizeof host_;
   host_.ctx = this;
@@ -55,15 +57,31 @@ PluginInstance::PluginInstance(const Model& model, const PluginModel& plugin, Pl
 }
 
 PluginInstance::~PluginInstance() {
-  if (self_) desc_->destroy(self_);
+  if (!self_) return;
+  PluginCallScope call(label_.c_str(), "destroy", -1.0);
+  try {
+    desc_->destroy(self_);
+  } catch (...) {
+    // An exception thrown through the C ABI by a plugin not built with the
+    // wrapper: a destructor cannot report it.
+  }
 }
 
-const std::string& PluginInstance::VehicleName() const {
-  static const std::string kWorld;
-  return vehicle_ ? vehicle_->spec.name : kWorld;
+namespace {
+
+// The message of an exception that crossed the C ABI from a plugin built
+// without <fathom/plugin.hpp> (which catches everything itself).
+std::string EscapedException() {
+  try {
+    throw;
+  } catch (const std::exception& e) {
+    return std::string("threw an exception through the C plugin ABI: ") + e.what();
+  } catch (...) {
+    return "threw an exception (not a std::exception) through the C plugin ABI";
+  }
 }
 
-std::string PluginInstance::Label() const { return plugin_.Label(VehicleName()); }
+}  // namespace
 
 void PluginInstance::Configure() {
   const std::string& file = model_.spec().path;
@@ -89,12 +107,22 @@ void PluginInstance::Configure() {
       throw InputError(file, spec.line, Label() + ": missing required parameter '" + info.name + "' (" + info.type +
                                             ", " + info.help + ")");
   }
-  self_ = desc_->create(&host_);
-  if (!self_) ThrowErrors("could not be created");
   std::vector<fathom_param> raw;
   for (const ParamEntry& p : spec.params) raw.push_back({p.key.c_str(), p.value.c_str(), p.line, p.index});
-  if (desc_->configure(self_, raw.data(), static_cast<int32_t>(raw.size())) != 0 || !errors_.empty())
-    ThrowErrors("rejected its configuration");
+  int32_t rc = 0;
+  try {
+    PluginCallScope call(label_.c_str(), "create", -1.0);
+    self_ = desc_->create(&host_);
+    if (!self_) ThrowErrors("could not be created");
+    PluginCallScope configure(label_.c_str(), "configure", -1.0);
+    rc = desc_->configure(self_, raw.data(), static_cast<int32_t>(raw.size()));
+  } catch (const InputError&) {
+    throw;
+  } catch (...) {
+    AddError(nullptr, 0, EscapedException());
+    rc = 1;
+  }
+  if (rc != 0 || !errors_.empty()) ThrowErrors("rejected its configuration");
 }
 
 std::string PluginInstance::RuntimeMessage(const std::string& what) const {
@@ -106,32 +134,74 @@ std::string PluginInstance::RuntimeMessage(const std::string& what) const {
 void PluginInstance::Step(double t, uint64_t step) {
   fathom_step_info info{t, static_cast<double>(plugin_.period) * model_.spec().step, step,
                         desc_->kind == FATHOM_KIND_CONTROLLER ? wrench_out_ : nullptr};
-  if (desc_->step(self_, &info) != 0 || !errors_.empty())
-    throw PluginRuntimeError(RuntimeMessage("failed at t=" + FormatTime(t) + " s"));
+  int32_t rc;
+  {
+    PluginCallScope call(label_.c_str(), "step", t);
+    try {
+      rc = desc_->step(self_, &info);
+    } catch (...) {
+      AddError(nullptr, 0, EscapedException());
+      rc = 1;
+    }
+  }
+  if (rc != 0 || !errors_.empty()) throw PluginRuntimeError(RuntimeMessage("failed at t=" + FormatTime(t) + " s"));
 }
 
 void PluginInstance::Evaluate(double t, uint64_t step, int stage) {
   const double dt = model_.spec().step;
   const fathom_stage_info info{t, static_cast<double>(step) * dt, dt, step, stage};
-  if (desc_->evaluate(self_, &info) != 0 || !errors_.empty())
+  int32_t rc;
+  {
+    PluginCallScope call(label_.c_str(), "evaluate", t);
+    try {
+      rc = desc_->evaluate(self_, &info);
+    } catch (...) {
+      AddError(nullptr, 0, EscapedException());
+      rc = 1;
+    }
+  }
+  if (rc != 0 || !errors_.empty())
     throw PluginRuntimeError(RuntimeMessage("failed in a stage evaluation at t=" + FormatTime(t) + " s"));
 }
 
 void PluginInstance::Reset(uint64_t world_seed) {
   host_.seed = Model::InstanceSeed(world_seed, plugin_.scope);
   std::memset(wrench_out_, 0, sizeof wrench_out_);
-  if (desc_->reset(self_, host_.seed) != 0 || !errors_.empty())
+  int32_t rc;
+  {
+    PluginCallScope call(label_.c_str(), "reset", -1.0);
+    try {
+      rc = desc_->reset(self_, host_.seed);
+    } catch (...) {
+      AddError(nullptr, 0, EscapedException());
+      rc = 1;
+    }
+  }
+  if (rc != 0 || !errors_.empty())
     throw PluginRuntimeError(RuntimeMessage("failed to reset"));
 }
 
 void PluginInstance::Finish() {
-  if (self_ && desc_->finish) desc_->finish(self_);
+  if (!self_ || !desc_->finish) return;
+  PluginCallScope call(label_.c_str(), "finish", -1.0);
+  try {
+    desc_->finish(self_);
+  } catch (...) {
+    AddError(nullptr, 0, EscapedException());
+  }
 }
 
 void PluginInstance::SaveState(StateWriter& out) const {
-  const uint64_t n = desc_->state_size(self_);
-  scratch_.assign(static_cast<size_t>(n), 0);
-  if (desc_->save_state(self_, scratch_.data(), n) != 0)
+  PluginCallScope call(label_.c_str(), "save_state", -1.0);
+  int32_t rc = 1;
+  try {
+    const uint64_t n = desc_->state_size(self_);
+    scratch_.assign(static_cast<size_t>(n), 0);
+    rc = desc_->save_state(self_, scratch_.data(), n);
+  } catch (...) {
+    rc = 1;
+  }
+  if (rc != 0)
     throw PluginRuntimeError(RuntimeMessage("could not save its state"));
   out(wrench_out_, scratch_);
 }
@@ -139,7 +209,17 @@ void PluginInstance::SaveState(StateWriter& out) const {
 void PluginInstance::LoadState(StateReader& in) {
   in(wrench_out_, scratch_);
   if (!in.ok()) throw InputError("saved state: truncated at " + Label());
-  if (desc_->load_state(self_, scratch_.data(), scratch_.size()) != 0 || !errors_.empty()) {
+  int32_t rc;
+  {
+    PluginCallScope call(label_.c_str(), "load_state", -1.0);
+    try {
+      rc = desc_->load_state(self_, scratch_.data(), scratch_.size());
+    } catch (...) {
+      AddError(nullptr, 0, EscapedException());
+      rc = 1;
+    }
+  }
+  if (rc != 0 || !errors_.empty()) {
     std::string msg = "saved state: " + Label() + " refused its state";
     for (const std::string& e : errors_) msg += ": " + e;
     errors_.clear();

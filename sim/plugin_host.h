@@ -76,14 +76,13 @@ class PluginInstance {
   const double* wrench_out() const { return wrench_out_; }
   const int32_t* owned() const { return plugin_.owned; }
   const PluginModel& plugin() const { return plugin_; }
-  std::string Label() const;
+  const std::string& Label() const { return label_; }
 
  private:
   void CheckType(const fathom_param_info& info, const ParamEntry& p) const;
   [[noreturn]] void ThrowErrors(const std::string& what);
   std::string RuntimeMessage(const std::string& what) const;
   void AddError(const char* key, int line, const std::string& message);
-  const std::string& VehicleName() const;
 
   static double* SignalCb(void* ctx, const char* name, int32_t size);
   static int32_t SignalSizeCb(void* ctx, const char* name);
@@ -101,6 +100,7 @@ class PluginInstance {
   const VehicleEntry* vehicle_;  // nullptr for a world plugin
   PluginEnvironment* env_;
   const fathom_plugin_desc* desc_;
+  std::string label_;  // Label(), also what sim/plugin_call.h names while the instance runs
   fathom_host host_;
   void* self_ = nullptr;
   double wrench_out_[6] = {0, 0, 0, 0, 0, 0};  // controllers: the held output (running state)

@@ -285,7 +285,11 @@ void Simulation::Build(bool echo_warnings) {
 }
 
 Simulation::~Simulation() {
-  FlushLogs();
+  try {
+    CloseLogs();
+  } catch (const OutputError&) {
+    // Reported by the run's own FlushLogs; a destructor cannot.
+  }
   // Plugin instances before the buses they point into.
   world_plugins_.clear();
   for (auto& v : vehicles_) v->plugins.clear();
@@ -867,7 +871,8 @@ void Simulation::Finish() {
   FlushLogs();
 }
 
-RunStats Simulation::Run(const std::function<void(double)>& progress, const std::function<void()>& after_step) {
+RunStats Simulation::Run(const std::function<void(double)>& progress, const std::function<void()>& after_step,
+                         const volatile std::sig_atomic_t* stop) {
   RunStats stats;
   const auto t0 = std::chrono::steady_clock::now();
   const uint64_t first = step_;
@@ -877,10 +882,18 @@ RunStats Simulation::Run(const std::function<void(double)>& progress, const std:
       const bool more = Step();
       if (after_step) after_step();
       if (!more) break;
+      if (stop && *stop) {
+        stats.stopped_by = *stop;
+        break;
+      }
       if (progress && step_ % 2000 == 0) progress(time());
     }
   } catch (...) {
-    FlushLogs();
+    try {
+      FlushLogs();
+    } catch (const OutputError&) {
+      // The error being thrown is the one to report.
+    }
     throw;
   }
   stats.steps = std::min(step_, total) - std::min(first, total);

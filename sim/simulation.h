@@ -27,6 +27,7 @@
 #include <fathom/plugin.h>
 
 #include <Eigen/Core>
+#include <csignal>
 #include <cstdint>
 #include <functional>
 #include <map>
@@ -49,6 +50,7 @@ struct RunStats {
   uint64_t steps = 0;     // physics steps taken
   double sim_time = 0.0;  // s
   double wall_time = 0.0; // s
+  int stopped_by = 0;     // the value of *stop that ended the run early (a signal number), 0 if it ran to the end
 };
 
 class Simulation {
@@ -85,9 +87,12 @@ class Simulation {
   // rate from the current time on.
   void OpenLogs(const std::string& dir);
   // Runs to the world's duration. `progress(t)` is called every few thousand
-  // steps, `after_step()` after every step. Throws DivergedError /
-  // PluginRuntimeError; logs are flushed either way.
-  RunStats Run(const std::function<void(double t)>& progress = {}, const std::function<void()>& after_step = {});
+  // steps, `after_step()` after every step. When `stop` is given and becomes
+  // nonzero (a signal handler sets it), the run ends after the step in
+  // progress, with RunStats::stopped_by set. Throws DivergedError /
+  // PluginRuntimeError / OutputError; logs are flushed either way.
+  RunStats Run(const std::function<void(double t)>& progress = {}, const std::function<void()>& after_step = {},
+               const volatile std::sig_atomic_t* stop = nullptr);
   // Advance one physics step. Returns false at the end.
   bool Step();
   void FlushLogs();

@@ -38,6 +38,9 @@ fathom_test(test_vehicle_model sim/test_vehicle_model.cc)
 fathom_test(test_plugin_host sim/test_plugin_host.cc)
 fathom_test(test_model_state sim/test_model_state.cc)
 fathom_test(test_csv_log sim/test_csv_log.cc)
+# Issue 17: a plugin's descriptor is released with its library (1,000 loads of a world, flat memory).
+fathom_test(test_plugin_lifetime sim/test_plugin_lifetime.cc)
+target_link_libraries(test_plugin_lifetime PRIVATE ${CMAKE_DL_LIBS})
 fathom_test(test_contact sim/test_contact.cc)
 fathom_test_plugin(test_nan_ctrl sim/plugins/nan_ctrl.cc)
 fathom_test_plugin(test_nan_env sim/plugins/nan_env.cc)
@@ -93,3 +96,12 @@ add_test(NAME thesis_worlds
 add_test(NAME thesis_claims
   COMMAND bash ${CMAKE_SOURCE_DIR}/tests/integration/thesis_claims_test.sh $<TARGET_FILE:fathom> ${CMAKE_SOURCE_DIR}/worlds/thesis)
 set_tests_properties(thesis_claims PROPERTIES TIMEOUT 600)
+
+# Nothing lost, nothing silent (issues 17 and 19): --force and the run directory's marker and manifest,
+# a full filesystem, SIGINT/SIGTERM/SIGKILL, and plugins that crash, throw 42, hang or call exit(0).
+fathom_test_plugin(test_misbehave sim/plugins/misbehave.cc)
+add_test(NAME output_safety
+  COMMAND ${CMAKE_COMMAND} -E env FATHOM=$<TARGET_FILE:fathom> SRC=${CMAKE_SOURCE_DIR}
+          TEST_PLUGINS=${CMAKE_BINARY_DIR}/test_plugins
+          /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/integration/output_safety_test.py)
+set_tests_properties(output_safety PROPERTIES TIMEOUT 600)

@@ -122,17 +122,26 @@ assert abs(u - u_ss) < 1e-6, (u, u_ss)
 # --- Overwrite protection.
 fathom identify "$log" --model "$model" --structure decoupled --dofs u --quiet
 check "existing output without --force: exit 2 naming --force" "bad_input && grep -q -- '--force' $tmp/stderr"
-touch "$out/stale_marker"
+echo "my notes" >"$out/notes.txt"
 fathom identify "$log" --model "$model" --structure decoupled --dofs u --quiet --force
-check "--force replaces an earlier identify output" "[ $rc -eq 0 ] && [ -s $out/identified.json ] && [ ! -e $out/stale_marker ]"
+check "--force refuses an identify output holding a file fathom did not write, and keeps it" \
+  "bad_input && grep -q 'did not write (notes.txt)' $tmp/stderr && grep -q 'my notes' $out/notes.txt && [ -s $out/identified.json ]"
+mv "$out/notes.txt" "$tmp/notes.txt"
+fathom identify "$log" --model "$model" --structure decoupled --dofs u --quiet --force
+check "--force replaces an earlier identify output" \
+  "[ $rc -eq 0 ] && [ -s $out/identified.json ] && [ -s $out/.fathom-run ] && ! ls -d $out.partial-* 2>/dev/null"
 fathom identify "$log" --model "$model" --structure decoupled --dofs u --quiet --force --out "$tmp/surge"
 check "--force on the run directory holding the log: exit 2" "bad_input && grep -q 'inside it' $tmp/stderr"
 check "... and the run directory is left untouched" \
   "cmp -s $log $tmp/surge_log_copy.csv && [ -s $tmp/surge/summary.json ] && [ ! -e $tmp/surge/identified.json ] && [ -d $out ]"
 mkdir -p "$tmp/other_run" && cp "$tmp/surge/summary.json" "$tmp/other_run/"
 fathom identify "$log" --model "$model" --structure decoupled --dofs u --quiet --force --out "$tmp/other_run"
-check "--force on another run directory (no identified.json): exit 2" \
-  "bad_input && grep -q 'identified.json' $tmp/stderr && [ -s $tmp/other_run/summary.json ]"
+check "--force on a folder fathom did not make (a copied summary.json): exit 2, kept" \
+  "bad_input && grep -q 'fathom did not make it' $tmp/stderr && [ -s $tmp/other_run/summary.json ]"
+cp -r "$tmp/surge" "$tmp/surge_copy"
+fathom identify "$log" --model "$model" --structure decoupled --dofs u --quiet --force --out "$tmp/surge_copy"
+check "--force on the output of fathom run: exit 2, kept" \
+  "bad_input && grep -q 'output of .fathom run.' $tmp/stderr && [ -s $tmp/surge_copy/summary.json ]"
 # Refining from the previous copy: the model lies inside --out.
 cp "$out/bluerov2_heavy.urdf" "$tmp/model_copy.urdf"
 fathom identify "$log" --model "$out/bluerov2_heavy.urdf" --structure decoupled --dofs u --quiet --force --out "$out"

@@ -2,7 +2,12 @@
 // numbers (bit-exact read-back), flush and the cannot-create error.
 #include "sim/csv_log.h"
 
+#include <sys/resource.h>
+
 #include <charconv>
+#include <chrono>
+#include <csignal>
+#include <thread>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -15,7 +20,9 @@
 
 #include <gtest/gtest.h>
 
+#include "sim/atomic_file.h"
 #include "sim/error.h"
+#include "support/expect_error.h"
 #include "support/world_fixture.h"
 
 namespace fathom {
@@ -243,6 +250,106 @@ TEST(CsvLog, CannotCreateNamesThePath) {
     EXPECT_NE(msg.find("No such file or directory"), std::string::npos) << msg;
   }
   EXPECT_FALSE(log.is_open());
+}
+
+// Files may grow to `bytes` only while it lives: a write past the limit fails
+// with EFBIG (SIGXFSZ ignored), as a full disk fails with ENOSPC.
+class FileSizeLimit {
+ public:
+  explicit FileSizeLimit(rlim_t bytes) {
+    getrlimit(RLIMIT_FSIZE, &old_);
+    old_handler_ = std::signal(SIGXFSZ, SIG_IGN);
+    rlimit r{bytes, old_.rlim_max};
+    ok_ = setrlimit(RLIMIT_FSIZE, &r) == 0;
+  }
+  ~FileSizeLimit() {
+    setrlimit(RLIMIT_FSIZE, &old_);
+    std::signal(SIGXFSZ, old_handler_);
+  }
+  bool ok() const { return ok_; }
+
+ private:
+  rlimit old_{};
+  void (*old_handler_)(int) = nullptr;
+  bool ok_ = false;
+};
+
+TEST(CsvLog, AFailedWriteIsAnOutputErrorAndTheFileKeepsWholeRows) {
+  const std::string path = testing::TempDir() + "/full.csv";
+  CsvLog log;
+  std::string error;
+  {
+    FileSizeLimit limit(100000);
+    ASSERT_TRUE(limit.ok());
+    log.Open(path, {"t", "x", "y"});
+    const double row[3] = {0.1, 1.0 / 3.0, -2.0 / 7.0};
+    try {
+      for (int i = 0; i < 100000; ++i) log.Row(row, 3);  // ~5 MB, far past the limit
+      log.Flush();
+    } catch (const OutputError& e) {
+      error = e.what();
+    }
+    log.Row(row, 3);  // refused quietly after the failure: no second error, nothing appended
+    log.Flush();
+  }
+  EXPECT_NE(error.find(path + ": cannot write the log: File too large"), std::string::npos) << error;
+  const std::string text = ReadFile(path);
+  ASSERT_FALSE(text.empty());
+  EXPECT_LE(text.size(), 100000u);
+  EXPECT_EQ(text.back(), '\n');
+  const std::vector<std::string> lines = SplitLines(text);
+  EXPECT_GT(lines.size(), 100u);
+  EXPECT_EQ(lines[0], "t,x,y");
+  for (size_t i = 1; i < lines.size(); ++i) ASSERT_EQ(lines[i], lines[1]) << "line " << i + 1;
+  EXPECT_NE(error.find("first " + std::to_string(text.size()) + " bytes"), std::string::npos) << error;
+}
+
+TEST(CsvLog, RowsReachTheFileWithinTheFlushIntervalWithoutAFlush) {
+  // What a SIGKILL or a crash can lose: at most the rows of the last interval.
+  const std::string path = testing::TempDir() + "/interval.csv";
+  CsvLog log;
+  log.Open(path, {"t"});
+  const double v = 1.0;
+  log.Row(&v, 1);
+  EXPECT_EQ(ReadFile(path), "t\n");  // buffered
+  std::this_thread::sleep_for(CsvLog::kFlushInterval + std::chrono::milliseconds(50));
+  log.Row(&v, 1);
+  EXPECT_EQ(ReadFile(path), "t\n1\n1\n");
+}
+
+TEST(CsvLog, EmergencyFlushWritesEveryOpenLogsWholeRows) {
+  const std::string a = testing::TempDir() + "/em_a.csv", b = testing::TempDir() + "/em_b.csv";
+  CsvLog la, lb;
+  la.Open(a, {"t"});
+  lb.Open(b, {"u"});
+  const double v = 2.5;
+  la.Row(&v, 1);
+  lb.Row(&v, 1);
+  lb.Row(&v, 1);
+  CsvLog::EmergencyFlushAll();
+  EXPECT_EQ(ReadFile(a), "t\n2.5\n");
+  EXPECT_EQ(ReadFile(b), "u\n2.5\n2.5\n");
+  la.Close();
+  lb.Row(&v, 1);
+  CsvLog::EmergencyFlushAll();  // a closed log is no longer on the list
+  EXPECT_EQ(ReadFile(b), "u\n2.5\n2.5\n2.5\n");
+}
+
+TEST(AtomicFile, AFailedWriteLeavesTheOldFileAndNoTemporary) {
+  const std::string path = testing::TempDir() + "/atomic.json";
+  WriteFileAtomically(path, "old\n");
+  std::string error;
+  {
+    FileSizeLimit limit(1000);
+    ASSERT_TRUE(limit.ok());
+    error = testing::OutputErrorOf([&] { WriteFileAtomically(path, std::string(5000, 'x')); });
+  }
+  EXPECT_NE(error.find(path + ": cannot write " + path + ".tmp: File too large"), std::string::npos) << error;
+  EXPECT_EQ(ReadFile(path), "old\n");
+  EXPECT_FALSE(std::ifstream(path + ".tmp").good());
+  const std::string missing = testing::TempDir() + "/no_such_folder/s.json";
+  EXPECT_NE(testing::OutputErrorOf([&] { WriteFileAtomically(missing, "x"); }).find("does the folder exist?"),
+            std::string::npos);
 }
 
 }  // namespace

@@ -29,6 +29,21 @@ inline std::string InputErrorOf(const std::function<void()>& f) {
   return "";
 }
 
+// The message of the fathom::OutputError `f` throws; a test failure if it
+// throws something else or nothing.
+inline std::string OutputErrorOf(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const OutputError& e) {
+    return e.what();
+  } catch (const std::exception& e) {
+    ADD_FAILURE() << "expected fathom::OutputError, got another exception: " << e.what();
+    return e.what();
+  }
+  ADD_FAILURE() << "expected fathom::OutputError, nothing thrown";
+  return "";
+}
+
 // The message of the std::invalid_argument `f` throws; a test failure if none.
 inline std::string InvalidArgumentOf(const std::function<void()>& f) {
   try {

@@ -27,6 +27,7 @@ namespace fathom::sysid {
 namespace {
 
 using fathom::testing::InputErrorOf;
+using fathom::testing::OutputErrorOf;
 
 namespace fs = std::filesystem;
 
@@ -514,7 +515,7 @@ TEST_F(UrdfWriteback, MalformedXmlNamesFileAndLine) {
   EXPECT_FALSE(fs::exists(dst));
 
   // The output folder does not exist.
-  EXPECT_CONTAINS(InputErrorOf([&] { WriteIdentifiedUrdf(kBlueRov, (dir / "no" / "x.urdf").string(), {}, ""); }),
+  EXPECT_CONTAINS(OutputErrorOf([&] { WriteIdentifiedUrdf(kBlueRov, (dir / "no" / "x.urdf").string(), {}, ""); }),
                   (dir / "no" / "x.urdf").string() + ": cannot write");
 }
 

@@ -7,8 +7,13 @@
 #include <fathom/plugin.h>
 #include <fathom/state.h>
 
+#include <cstdlib>
 #include <cstring>
 #include <exception>
+#if defined(__GLIBCXX__) || defined(_LIBCPPABI_VERSION) || defined(__GNUC__)
+#include <cxxabi.h>
+#define FATHOM_HAVE_CXXABI 1
+#endif
 #include <string>
 #include <type_traits>
 #include <utility>
@@ -54,6 +59,39 @@ inline void Report(const Host& host, const char* key, int line, const char* mess
   host.raw()->error(host.raw()->ctx, key, line, message);
 }
 
+// What the exception being handled says: what() of a std::exception, else
+// its type ("threw an exception of type int"). Call from a catch block.
+inline std::string CurrentExceptionMessage() {
+  try {
+    throw;
+  } catch (const std::exception& e) {
+    return e.what();
+  } catch (...) {
+#ifdef FATHOM_HAVE_CXXABI
+    if (const std::type_info* t = abi::__cxa_current_exception_type()) {
+      int status = 0;
+      char* name = abi::__cxa_demangle(t->name(), nullptr, nullptr, &status);
+      std::string s = "threw an exception of type " + std::string(status == 0 && name ? name : t->name()) +
+                      " (not a std::exception)";
+      std::free(name);
+      return s;
+    }
+#endif
+    return "threw an exception that is not a std::exception";
+  }
+}
+
+// Reports the exception being handled through the host. Call from catch (...):
+// nothing a plugin throws crosses the C ABI.
+inline void ReportCurrentException(const Host& host) {
+  try {
+    const std::string m = CurrentExceptionMessage();
+    Report(host, nullptr, 0, m.c_str());
+  } catch (...) {
+    Report(host, nullptr, 0, "threw an exception (and reporting it failed: out of memory?)");
+  }
+}
+
 template <class T>
 struct Adapter {
   static_assert(state_detail::HasStateVisitor<T, StateWriter>::value &&
@@ -77,8 +115,12 @@ struct Adapter {
   static void* Create(const fathom_host* h) {
     try {
       return new Instance<T>(h);
-    } catch (const std::exception& e) {
-      h->error(h->ctx, nullptr, 0, e.what());
+    } catch (...) {
+      try {
+        h->error(h->ctx, nullptr, 0, CurrentExceptionMessage().c_str());
+      } catch (...) {
+        h->error(h->ctx, nullptr, 0, "threw an exception in its constructor");
+      }
       return nullptr;
     }
   }
@@ -96,8 +138,8 @@ struct Adapter {
       return 0;
     } catch (const ParamError& e) {
       Report(in->host, e.key().c_str(), e.line(), e.what());
-    } catch (const std::exception& e) {
-      Report(in->host, nullptr, 0, e.what());
+    } catch (...) {
+      ReportCurrentException(in->host);
     }
     return 1;
   }
@@ -110,8 +152,8 @@ struct Adapter {
       if constexpr (HasResetSeed<T>::value) in->plugin.Reset(seed);
       (void)seed;
       return 0;
-    } catch (const std::exception& e) {
-      Report(in->host, nullptr, 0, e.what());
+    } catch (...) {
+      ReportCurrentException(in->host);
     }
     return 1;
   }
@@ -120,8 +162,8 @@ struct Adapter {
     try {
       in->plugin.Step(StepInfo{info->t, info->dt, info->step, info->wrench_out});
       return 0;
-    } catch (const std::exception& e) {
-      Report(in->host, nullptr, 0, e.what());
+    } catch (...) {
+      ReportCurrentException(in->host);
     }
     return 1;
   }
@@ -131,8 +173,8 @@ struct Adapter {
       if constexpr (HasConstEvaluate<T>::value)
         in->plugin.Evaluate(StageInfo{info->t, info->t0, info->dt, info->step, info->stage});
       return 0;
-    } catch (const std::exception& e) {
-      Report(in->host, nullptr, 0, e.what());
+    } catch (...) {
+      ReportCurrentException(in->host);
     }
     return 1;
   }
@@ -141,19 +183,29 @@ struct Adapter {
       auto* in = static_cast<Instance<T>*>(self);
       try {
         in->plugin.Finish(in->host);
-      } catch (const std::exception& e) {
-        Report(in->host, nullptr, 0, e.what());
+      } catch (...) {
+        ReportCurrentException(in->host);
       }
     }
   }
   static uint64_t StateSize(const void* self) {
     auto* in = const_cast<Instance<T>*>(static_cast<const Instance<T>*>(self));
-    Save(in->plugin, &in->scratch);
+    try {
+      Save(in->plugin, &in->scratch);
+    } catch (...) {
+      ReportCurrentException(in->host);
+      in->scratch.clear();
+    }
     return in->scratch.size();
   }
   static int32_t SaveState(const void* self, void* out, uint64_t size) {
     auto* in = const_cast<Instance<T>*>(static_cast<const Instance<T>*>(self));
-    Save(in->plugin, &in->scratch);
+    try {
+      Save(in->plugin, &in->scratch);
+    } catch (...) {
+      ReportCurrentException(in->host);
+      return 1;
+    }
     if (in->scratch.size() != size) {
       Report(in->host, nullptr, 0, "save_state: the state changed size since state_size");
       return 1;
@@ -163,21 +215,35 @@ struct Adapter {
   }
   static int32_t LoadState(void* self, const void* data, uint64_t size) {
     auto* in = static_cast<Instance<T>*>(self);
-    // A bad buffer leaves the instance as it was: keep what it had.
-    Save(in->plugin, &in->scratch);
-    StateReader r(data, static_cast<size_t>(size));
-    in->plugin.State(r);
-    if (r.done()) return 0;
-    StateReader back(in->scratch.data(), in->scratch.size());
-    in->plugin.State(back);
-    Report(in->host, nullptr, 0,
-           ("load_state: " + std::to_string(size) + " bytes are not a state of this plugin").c_str());
+    try {
+      // A bad buffer leaves the instance as it was: keep what it had.
+      Save(in->plugin, &in->scratch);
+      StateReader r(data, static_cast<size_t>(size));
+      in->plugin.State(r);
+      if (r.done()) return 0;
+      StateReader back(in->scratch.data(), in->scratch.size());
+      in->plugin.State(back);
+      Report(in->host, nullptr, 0,
+             ("load_state: " + std::to_string(size) + " bytes are not a state of this plugin").c_str());
+    } catch (...) {
+      ReportCurrentException(in->host);
+    }
     return 1;
   }
-  static void Destroy(void* self) { delete static_cast<Instance<T>*>(self); }
+  static void Destroy(void* self) {
+    try {
+      delete static_cast<Instance<T>*>(self);
+    } catch (...) {
+      // A destructor that throws: nothing left to report it to.
+    }
+  }
 };
 
-// Owns the strings behind a descriptor's param table.
+// Owns the strings behind a descriptor's param table. One per plugin library,
+// a static object of the library itself: built on the first call of the entry
+// point, destroyed when the library is unloaded (dlclose runs its static
+// destructors), so loading and unloading a plugin any number of times leaks
+// nothing.
 struct DescStorage {
   std::vector<ParamSpec> specs;
   std::vector<fathom_param_info> infos;
@@ -187,13 +253,14 @@ struct DescStorage {
 template <class T>
 const fathom_plugin_desc* Describe(const char* name, int kind, const char* version, const char* summary,
                                    const char* default_dofs, std::vector<ParamSpec> (*params)()) {
-  static DescStorage* storage = [&] {
-    auto* s = new DescStorage;  // lives as long as the library
-    s->specs = params();
-    for (const ParamSpec& p : s->specs)
-      s->infos.push_back({p.name.c_str(), p.type.c_str(), p.size, p.required ? nullptr : p.default_value.c_str(),
+  static DescStorage storage;  // built once, in place (infos point into specs)
+  static const bool built = [&] {
+    DescStorage& s = storage;
+    s.specs = params();
+    for (const ParamSpec& p : s.specs)
+      s.infos.push_back({p.name.c_str(), p.type.c_str(), p.size, p.required ? nullptr : p.default_value.c_str(),
                           p.unit.c_str(), p.help.c_str()});
-    fathom_plugin_desc& d = s->desc;
+    fathom_plugin_desc& d = s.desc;
     d.abi_version = FATHOM_ABI_VERSION;
     d.struct_size = sizeof(fathom_plugin_desc);
     d.name = name;
@@ -201,8 +268,8 @@ const fathom_plugin_desc* Describe(const char* name, int kind, const char* versi
     d.kind = kind;
     d.summary = summary;
     d.default_dofs = default_dofs;
-    d.params = s->infos.data();
-    d.num_params = static_cast<int32_t>(s->infos.size());
+    d.params = s.infos.data();
+    d.num_params = static_cast<int32_t>(s.infos.size());
     d.create = &Adapter<T>::Create;
     d.configure = &Adapter<T>::Configure;
     d.reset = &Adapter<T>::Reset;
@@ -213,9 +280,10 @@ const fathom_plugin_desc* Describe(const char* name, int kind, const char* versi
     d.save_state = &Adapter<T>::SaveState;
     d.load_state = &Adapter<T>::LoadState;
     d.destroy = &Adapter<T>::Destroy;
-    return s;
+    return true;
   }();
-  return &storage->desc;
+  (void)built;
+  return &storage.desc;
 }
 
 }  // namespace fathom::detail

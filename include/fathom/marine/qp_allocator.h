@@ -392,7 +392,12 @@ class QpAllocator {
   Eigen::MatrixXd TtQ2_;  // -2 T'Q
   Eigen::VectorXd g_, blo_, bhi_, x_, kinks_, d_, rff_;
   Eigen::MatrixXd hff_;
-  Eigen::LLT<Eigen::MatrixXd> llt_;
+  // Factorised once here (of the empty matrix) so that its ComputationInfo is
+  // set: a default-constructed Eigen::LLT leaves it uninitialised, and the
+  // implicit copy and move of a default QpAllocator (qp_allocation.cc
+  // assigns a configured one over its member) would read it: undefined
+  // behaviour UBSan reports as "load of value 4095 ... ComputationInfo".
+  Eigen::LLT<Eigen::MatrixXd> llt_{Eigen::MatrixXd()};
   Eigen::Matrix<Eigen::Index, Eigen::Dynamic, 1> free_idx_;
   Eigen::VectorXi status_;
   double t_prev_ = -1.0;
