@@ -16,10 +16,6 @@
 #include "sim/atomic_file.h"
 #include "sim/error.h"
 
-#ifndef FATHOM_VERSION
-#define FATHOM_VERSION "0.0.0"
-#endif
-
 namespace fathom {
 namespace {
 

@@ -18,10 +18,6 @@
 #include "sim/csv_log.h"
 #include "sim/plugin_call.h"
 
-#ifndef FATHOM_VERSION
-#define FATHOM_VERSION "0.0.0"
-#endif
-
 namespace fathom {
 namespace {
 

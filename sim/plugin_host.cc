@@ -26,7 +26,30 @@ std::string FormatTime(double t) {
   return buf;
 }
 
+// The message of an exception that crossed the C ABI from a plugin built
+// without <fathom/plugin.hpp> (which catches everything itself).
+std::string EscapedException() {
+  try {
+    throw;
+  } catch (const std::exception& e) {
+    return std::string("threw an exception through the C plugin ABI: ") + e.what();
+  } catch (...) {
+    return "threw an exception (not a std::exception) through the C plugin ABI";
+  }
+}
+
 }  // namespace
+
+template <class F>
+int32_t PluginInstance::Call(const char* callback, double t, F&& f) {
+  PluginCallScope call(label_.c_str(), callback, t);
+  try {
+    return f();
+  } catch (...) {
+    AddError(nullptr, 0, EscapedException());
+    return 1;
+  }
+}
 
 PluginInstance::PluginInstance(const Model& model, const PluginModel& plugin, PluginEnvironment* env,
                                const fathom_world_info* world, uint64_t seed)
@@ -58,30 +81,12 @@ PluginInstance::PluginInstance(const Model& model, const PluginModel& plugin, Pl
 
 PluginInstance::~PluginInstance() {
   if (!self_) return;
-  PluginCallScope call(label_.c_str(), "destroy", -1.0);
-  try {
+  Call("destroy", -1.0, [&] {  // what it might throw has no one to be reported to
     desc_->destroy(self_);
-  } catch (...) {
-    // An exception thrown through the C ABI by a plugin not built with the
-    // wrapper: a destructor cannot report it.
-  }
+    return 0;
+  });
 }
 
-namespace {
-
-// The message of an exception that crossed the C ABI from a plugin built
-// without <fathom/plugin.hpp> (which catches everything itself).
-std::string EscapedException() {
-  try {
-    throw;
-  } catch (const std::exception& e) {
-    return std::string("threw an exception through the C plugin ABI: ") + e.what();
-  } catch (...) {
-    return "threw an exception (not a std::exception) through the C plugin ABI";
-  }
-}
-
-}  // namespace
 
 void PluginInstance::Configure() {
   const std::string& file = model_.spec().path;
@@ -109,19 +114,13 @@ void PluginInstance::Configure() {
   }
   std::vector<fathom_param> raw;
   for (const ParamEntry& p : spec.params) raw.push_back({p.key.c_str(), p.value.c_str(), p.line, p.index});
-  int32_t rc = 0;
-  try {
-    PluginCallScope call(label_.c_str(), "create", -1.0);
+  Call("create", -1.0, [&] {
     self_ = desc_->create(&host_);
-    if (!self_) ThrowErrors("could not be created");
-    PluginCallScope configure(label_.c_str(), "configure", -1.0);
-    rc = desc_->configure(self_, raw.data(), static_cast<int32_t>(raw.size()));
-  } catch (const InputError&) {
-    throw;
-  } catch (...) {
-    AddError(nullptr, 0, EscapedException());
-    rc = 1;
-  }
+    return 0;
+  });
+  if (!self_) ThrowErrors("could not be created");
+  const int32_t rc =
+      Call("configure", -1.0, [&] { return desc_->configure(self_, raw.data(), static_cast<int32_t>(raw.size())); });
   if (rc != 0 || !errors_.empty()) ThrowErrors("rejected its configuration");
 }
 
@@ -134,32 +133,14 @@ std::string PluginInstance::RuntimeMessage(const std::string& what) const {
 void PluginInstance::Step(double t, uint64_t step) {
   fathom_step_info info{t, static_cast<double>(plugin_.period) * model_.spec().step, step,
                         desc_->kind == FATHOM_KIND_CONTROLLER ? wrench_out_ : nullptr};
-  int32_t rc;
-  {
-    PluginCallScope call(label_.c_str(), "step", t);
-    try {
-      rc = desc_->step(self_, &info);
-    } catch (...) {
-      AddError(nullptr, 0, EscapedException());
-      rc = 1;
-    }
-  }
+  const int32_t rc = Call("step", t, [&] { return desc_->step(self_, &info); });
   if (rc != 0 || !errors_.empty()) throw PluginRuntimeError(RuntimeMessage("failed at t=" + FormatTime(t) + " s"));
 }
 
 void PluginInstance::Evaluate(double t, uint64_t step, int stage) {
   const double dt = model_.spec().step;
   const fathom_stage_info info{t, static_cast<double>(step) * dt, dt, step, stage};
-  int32_t rc;
-  {
-    PluginCallScope call(label_.c_str(), "evaluate", t);
-    try {
-      rc = desc_->evaluate(self_, &info);
-    } catch (...) {
-      AddError(nullptr, 0, EscapedException());
-      rc = 1;
-    }
-  }
+  const int32_t rc = Call("evaluate", t, [&] { return desc_->evaluate(self_, &info); });
   if (rc != 0 || !errors_.empty())
     throw PluginRuntimeError(RuntimeMessage("failed in a stage evaluation at t=" + FormatTime(t) + " s"));
 }
@@ -167,28 +148,16 @@ void PluginInstance::Evaluate(double t, uint64_t step, int stage) {
 void PluginInstance::Reset(uint64_t world_seed) {
   host_.seed = Model::InstanceSeed(world_seed, plugin_.scope);
   std::memset(wrench_out_, 0, sizeof wrench_out_);
-  int32_t rc;
-  {
-    PluginCallScope call(label_.c_str(), "reset", -1.0);
-    try {
-      rc = desc_->reset(self_, host_.seed);
-    } catch (...) {
-      AddError(nullptr, 0, EscapedException());
-      rc = 1;
-    }
-  }
-  if (rc != 0 || !errors_.empty())
-    throw PluginRuntimeError(RuntimeMessage("failed to reset"));
+  const int32_t rc = Call("reset", -1.0, [&] { return desc_->reset(self_, host_.seed); });
+  if (rc != 0 || !errors_.empty()) throw PluginRuntimeError(RuntimeMessage("failed to reset"));
 }
 
 void PluginInstance::Finish() {
   if (!self_ || !desc_->finish) return;
-  PluginCallScope call(label_.c_str(), "finish", -1.0);
-  try {
+  Call("finish", -1.0, [&] {
     desc_->finish(self_);
-  } catch (...) {
-    AddError(nullptr, 0, EscapedException());
-  }
+    return 0;
+  });
 }
 
 void PluginInstance::SaveState(StateWriter& out) const {
@@ -209,16 +178,7 @@ void PluginInstance::SaveState(StateWriter& out) const {
 void PluginInstance::LoadState(StateReader& in) {
   in(wrench_out_, scratch_);
   if (!in.ok()) throw InputError("saved state: truncated at " + Label());
-  int32_t rc;
-  {
-    PluginCallScope call(label_.c_str(), "load_state", -1.0);
-    try {
-      rc = desc_->load_state(self_, scratch_.data(), scratch_.size());
-    } catch (...) {
-      AddError(nullptr, 0, EscapedException());
-      rc = 1;
-    }
-  }
+  const int32_t rc = Call("load_state", -1.0, [&] { return desc_->load_state(self_, scratch_.data(), scratch_.size()); });
   if (rc != 0 || !errors_.empty()) {
     std::string msg = "saved state: " + Label() + " refused its state";
     for (const std::string& e : errors_) msg += ": " + e;

@@ -83,6 +83,11 @@ class PluginInstance {
   [[noreturn]] void ThrowErrors(const std::string& what);
   std::string RuntimeMessage(const std::string& what) const;
   void AddError(const char* key, int line, const std::string& message);
+  // Calls f (a call into the plugin, returning its status) marked as
+  // `callback` at time t (sim/plugin_call.h); anything it throws through the
+  // C ABI becomes an error of this instance and status 1.
+  template <class F>
+  int32_t Call(const char* callback, double t, F&& f);
 
   static double* SignalCb(void* ctx, const char* name, int32_t size);
   static int32_t SignalSizeCb(void* ctx, const char* name);
