@@ -1,4 +1,4 @@
-// Assertions on errors: the message of the fathom::InputError (or
+// Assertions on errors: the message of the fathom::InputError (OutputError,
 // std::invalid_argument) a call throws, and "this message contains that".
 #ifndef FATHOM_TESTS_SUPPORT_EXPECT_ERROR_H_
 #define FATHOM_TESTS_SUPPORT_EXPECT_ERROR_H_
@@ -14,34 +14,26 @@
 
 namespace fathom::testing {
 
-// The message of the fathom::InputError `f` throws; a test failure if it
-// throws something else or nothing.
-inline std::string InputErrorOf(const std::function<void()>& f) {
+// The message of the exception of type E (named `name` in failures) that `f`
+// throws; a test failure if it throws something else or nothing.
+template <class E>
+std::string ErrorOf(const std::function<void()>& f, const char* name) {
   try {
     f();
-  } catch (const InputError& e) {
+  } catch (const E& e) {
     return e.what();
   } catch (const std::exception& e) {
-    ADD_FAILURE() << "expected fathom::InputError, got another exception: " << e.what();
+    ADD_FAILURE() << "expected " << name << ", got another exception: " << e.what();
     return e.what();
   }
-  ADD_FAILURE() << "expected fathom::InputError, nothing thrown";
+  ADD_FAILURE() << "expected " << name << ", nothing thrown";
   return "";
 }
 
-// The message of the fathom::OutputError `f` throws; a test failure if it
-// throws something else or nothing.
+inline std::string InputErrorOf(const std::function<void()>& f) { return ErrorOf<InputError>(f, "fathom::InputError"); }
+// A write that failed (sim/error.h, exit code 5).
 inline std::string OutputErrorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const OutputError& e) {
-    return e.what();
-  } catch (const std::exception& e) {
-    ADD_FAILURE() << "expected fathom::OutputError, got another exception: " << e.what();
-    return e.what();
-  }
-  ADD_FAILURE() << "expected fathom::OutputError, nothing thrown";
-  return "";
+  return ErrorOf<OutputError>(f, "fathom::OutputError");
 }
 
 // The message of the std::invalid_argument `f` throws; a test failure if none.
