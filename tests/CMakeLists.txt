@@ -105,3 +105,10 @@ add_test(NAME output_safety
           TEST_PLUGINS=${CMAKE_BINARY_DIR}/test_plugins
           /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/integration/output_safety_test.py)
 set_tests_properties(output_safety PROPERTIES TIMEOUT 600)
+
+# UBSan on one file in every build: QpAllocator's assignment (issue 17, the sanitizer build's finding).
+add_executable(test_qp_allocator_ubsan controllers/qp_allocator_ubsan.cc)
+target_link_libraries(test_qp_allocator_ubsan PRIVATE fathom_sdk)
+target_compile_options(test_qp_allocator_ubsan PRIVATE -O1 -fsanitize=undefined -fno-sanitize-recover=undefined)
+target_link_options(test_qp_allocator_ubsan PRIVATE -fsanitize=undefined)
+add_test(NAME qp_allocator_ubsan COMMAND test_qp_allocator_ubsan)
