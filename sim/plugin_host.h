@@ -80,14 +80,18 @@ class PluginInstance {
   void WarnUnownedOutput(double t);
   const int32_t* owned() const { return plugin_.owned; }
   const PluginModel& plugin() const { return plugin_; }
-  std::string Label() const;
+  const std::string& Label() const { return label_; }
 
  private:
   void CheckType(const fathom_param_info& info, const ParamEntry& p) const;
   [[noreturn]] void ThrowErrors(const std::string& what);
   std::string RuntimeMessage(const std::string& what) const;
   void AddError(const char* key, int line, const std::string& message);
-  const std::string& VehicleName() const;
+  // Calls f (a call into the plugin, returning its status) marked as
+  // `callback` at time t (sim/plugin_call.h); anything it throws through the
+  // C ABI becomes an error of this instance and status 1.
+  template <class F>
+  int32_t Call(const char* callback, double t, F&& f);
 
   static double* SignalCb(void* ctx, const char* name, int32_t size);
   static int32_t SignalSizeCb(void* ctx, const char* name);
@@ -105,6 +109,7 @@ class PluginInstance {
   const VehicleEntry* vehicle_;  // nullptr for a world plugin
   PluginEnvironment* env_;
   const fathom_plugin_desc* desc_;
+  std::string label_;  // Label(), also what sim/plugin_call.h names while the instance runs
   fathom_host host_;
   void* self_ = nullptr;
   double wrench_out_[6] = {0, 0, 0, 0, 0, 0};  // controllers: the held output (running state)
