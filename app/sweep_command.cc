@@ -11,6 +11,7 @@
 #include "app/args.h"
 #include "app/commands.h"
 #include "app/exit_codes.h"
+#include "app/run_directory.h"
 #include "app/run_common.h"
 #include "sim/error.h"
 #include "sim/model.h"
@@ -100,8 +101,16 @@ int PlanCommand(const std::vector<std::string>& args) {
   }
   if (fs::exists(dir / "plan.json") && !a.Has("force"))
     throw InputError(dir.string() + " holds another plan: pass --force to replace it and its runs, or --out elsewhere");
-  PrepareRunDirectory(dir, a.Has("force"), "plan.json");
-  WritePlan(dir.string(), plan);
+  // A plan folder is a fathom-made directory (app/run_directory.h): --force
+  // replaces only one that `fathom sweep plan` made and that holds nothing it
+  // did not list; runs and results written there since then are not listed,
+  // so such a folder is refused rather than emptied.
+  RunDirectory out(dir, a.Has("force"), "sweep", {fs::path(spec.file), fs::path(spec.world)});
+  out.Register("plan.csv");
+  out.Register("plan.json");
+  WritePlan(out.path().string(), plan);
+  const std::string warning = out.Commit();
+  if (!warning.empty()) std::cerr << "fathom: warning: " << warning << "\n";
   std::cerr << "[sweep] " << spec.name << ": " << plan.rows.size() << " runs (" << plan.design << ") -> "
             << dir.string() << "/plan.csv\n";
   return kExitOk;
