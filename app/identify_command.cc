@@ -35,7 +35,10 @@ const std::vector<OptionSpec> kOptions = {
     {"dofs", true, false, "fitted DOFs, e.g. u,v,r or all (decoupled only; coupled3 is u,v,r, fossen6 all)"},
     {"map", true, true, "NAME=COLUMN: the log's column for t, u..r, roll, pitch, tau_X..tau_N, thrust_i, rpm_i"},
     {"input", true, false, "auto (default), tau, thrust or rpm (per-thruster, converted with the model)"},
-    {"hold", true, false, "the wrench between samples: zoh (default for tau) or linear (default for thrust, rpm)"},
+    {"input-model", true, false,
+     "the wrench between samples: auto (default: chosen from the data), hold, linear or bandlimited"},
+    {"hold", true, false, "the same as --input-model: zoh (= hold) or linear"},
+    {"current", true, false, "none (default; a current is detected and reported), fit, or N,E[,D] m/s (NED)"},
     {"true-state", false, false, "use u, v, ... even when the log has a sensor's u_meas, ..."},
     {"estimate", true, false, "also estimate: thrust_gain, buoyancy, cob (comma list; fossen6 only)"},
     {"window", true, false, "multiple-shooting window, s (default 5)"},
@@ -43,7 +46,7 @@ const std::vector<OptionSpec> kOptions = {
     {"loss", true, false, "huber (default), cauchy or none"},
     {"loss-scale", true, false, "robust loss scale in noise sigmas (default 3)"},
     {"smoothing", true, false, "Savitzky-Golay window of the equation-error start, s (default 0.5)"},
-    {"max-step", true, false, "RK4 sub-step of the window simulations, s (default 0.01)"},
+    {"max-step", true, false, "RK4 sub-step of the window simulations, s (default 0.02)"},
     {"gravity", true, false, "m/s^2 (default 9.81)"},
     {"density", true, false, "water density, kg/m^3 (default 1000)"},
     {"threads", true, false, "Ceres threads (default 1: bit-reproducible)"},
@@ -66,8 +69,11 @@ void Plot(const std::string& path, const IdentifyResult& r, const std::string& t
     const int c = f.entry;
     render::PlotPanel panel;
     char buf[160];
-    std::snprintf(buf, sizeof buf, "%s: NRMSE %.2f %% held out, %.2f %% fitted", kStateNames[c], 100 * f.nrmse_holdout,
-                  100 * f.nrmse_fit);
+    if (std::isfinite(f.nrmse_holdout))
+      std::snprintf(buf, sizeof buf, "%s: NRMSE %.2f %% held out, %.2f %% fitted", kStateNames[c],
+                    100 * f.nrmse_holdout, 100 * f.nrmse_fit);
+    else
+      std::snprintf(buf, sizeof buf, "%s: NRMSE %.2f %% fitted (no held-out tail)", kStateNames[c], 100 * f.nrmse_fit);
     panel.title = buf;
     panel.x_label = "t [s]";
     panel.y_label = std::string(kStateNames[c]) + " [" + kStateUnits[c] + "]";
@@ -119,7 +125,9 @@ int IdentifyCommand(const std::vector<std::string>& args) {
       else if (tok == "cob") opt.estimate.cob = true;
       else throw std::invalid_argument("--estimate: '" + tok + "' is not thrust_gain, buoyancy or cob");
     }
-    MakeProblemSpec(opt.structure, opt.dofs, opt.estimate);  // validate early
+    EstimateOptions with_current = opt.estimate;
+    with_current.current = a.Get("current") == "fit";
+    MakeProblemSpec(opt.structure, opt.dofs, with_current);  // validate early
   } catch (const std::invalid_argument& e) {
     throw InputError(std::string("fathom identify: ") + e.what());
   }
@@ -130,10 +138,20 @@ int IdentifyCommand(const std::vector<std::string>& args) {
     throw InputError("--loss: expected huber, cauchy or none, got '" + opt.oe.loss + "'");
   opt.oe.loss_scale = Number(a, "loss-scale", 3.0, 0.1, 100.0);
   opt.smoothing = Number(a, "smoothing", 0.5, 0.0, 100.0);
-  opt.max_step = Number(a, "max-step", 0.01, 1e-5, 1.0);
-  opt.hold = a.Get("hold");
-  if (!opt.hold.empty() && opt.hold != "zoh" && opt.hold != "linear")
-    throw InputError("--hold: expected zoh or linear, got '" + opt.hold + "'");
+  opt.max_step = Number(a, "max-step", 0.02, 1e-5, 1.0);
+  if (a.Has("hold") && a.Has("input-model"))
+    throw InputError("--hold and --input-model: give one of them (--hold is the older name)");
+  opt.input_model = a.Has("hold") ? a.Get("hold") : a.Get("input-model", "auto");
+  if (a.Has("hold") && opt.input_model != "zoh" && opt.input_model != "linear")
+    throw InputError("--hold: expected zoh or linear, got '" + opt.input_model + "'");
+  if (opt.input_model != "auto") {
+    try {
+      ParseReconstruction(opt.input_model);
+    } catch (const std::invalid_argument& e) {
+      throw InputError(std::string("--input-model: ") + e.what() + " (or auto)");
+    }
+  }
+  opt.current = a.Get("current");
   opt.oe.threads = static_cast<int>(Number(a, "threads", 1, 1, 64));
   const double gravity = Number(a, "gravity", 9.81, 0.0, 100.0);
   const double density = Number(a, "density", 1000.0, 1.0, 1e5);
@@ -157,6 +175,7 @@ int IdentifyCommand(const std::vector<std::string>& args) {
   else if (input == "rpm") lo.input = LogInput::kRpm;
   else throw InputError("--input: expected auto, tau, thrust or rpm, got '" + input + "'");
   lo.true_state = a.Has("true-state");
+  lo.read_yaw = a.Has("current");
   lo.model_urdf = model;
 
   const ModelPrior prior = LoadModelPrior(model, gravity, density);
@@ -182,7 +201,16 @@ int IdentifyCommand(const std::vector<std::string>& args) {
     }
   }
   // Identify first, then touch the output directory: a failed fit clobbers nothing.
-  const IdentifyResult r = Identify(log, prior, opt);
+  IdentifyResult r;
+  try {
+    r = Identify(log, prior, opt);
+  } catch (const DivergedError& e) {
+    if (tty) std::fprintf(stderr, "\r%-90s\r", "");
+    std::fprintf(stderr, "%s\n", e.what());
+    return kExitDiverged;
+  } catch (const std::invalid_argument& e) {
+    throw InputError(std::string("fathom identify: ") + e.what());
+  }
   if (tty) std::fprintf(stderr, "\r%-90s\r", "");
   PrepareRunDirectory(out, a.Has("force"), "identified.json");
 
@@ -214,14 +242,23 @@ int IdentifyCommand(const std::vector<std::string>& args) {
   if (!quiet) {
     std::printf("%-12s %14s %12s %30s %12s\n", "parameter", "value", "std error", "95 % interval", "model file");
     for (const ParamResult& p : r.params) {
-      char ci[64] = "-";
+      char ci[64] = "-", se[32] = "-";
       if (std::isfinite(p.lo)) std::snprintf(ci, sizeof ci, "[%.5g, %.5g]", p.lo, p.hi);
-      std::printf("%-12s %14.6g %12.3g %30s %12.5g %s\n", p.name.c_str(), p.value, p.std_error, ci, p.prior,
-                  !p.free ? "(held)" : !p.identifiable ? "(not identifiable)" : p.well_determined ? "" : "(poorly determined)");
+      if (std::isfinite(p.std_error)) std::snprintf(se, sizeof se, "%.3g", p.std_error);
+      std::printf("%-12s %14.6g %12s %30s %12.5g %s\n", p.name.c_str(), p.value, se, ci, p.prior,
+                  !p.free ? "(held)" : p.pinned ? "(at its bound)" : !p.identifiable ? "(not identifiable)"
+                  : p.well_determined ? "" : "(poorly determined)");
     }
-    for (const ChannelFit& f : r.channels)
-      std::printf("fit %-6s NRMSE held out %6.2f %%, fitted %6.2f %%%s\n", f.name.c_str(), 100 * f.nrmse_holdout,
-                  100 * f.nrmse_fit, f.adequate ? "" : "  <- inadequate");
+    for (const ChannelFit& f : r.channels) {
+      char hold[32] = "-";
+      if (std::isfinite(f.nrmse_holdout)) std::snprintf(hold, sizeof hold, "%6.2f %%", 100 * f.nrmse_holdout);
+      std::printf("fit %-6s NRMSE held out %s, fitted %6.2f %%, model error %.3g, residuals %s%s\n", f.name.c_str(),
+                  hold, 100 * f.nrmse_fit, f.model_error, f.whiteness.white ? "white" : "correlated",
+                  f.adequate ? "" : "  <- inadequate");
+    }
+    std::printf("input reconstruction: %s (%s); covariance: %s\n", r.reconstruction.c_str(),
+                r.reconstruction_forced ? "forced" : "chosen from the data",
+                r.covariance_widened ? "window HAC sandwich (residuals correlated)" : "classic (residuals white)");
   }
   if (quiet) return kExitOk;
   for (const std::string& w : r.warnings) std::fprintf(stderr, "[identify] warning: %s\n", w.c_str());

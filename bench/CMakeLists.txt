@@ -41,3 +41,13 @@ target_compile_definitions(bench_identify PRIVATE
   FATHOM_EXE="$<TARGET_FILE:fathom>")
 target_compile_options(bench_identify PRIVATE -Wall -Wextra)
 add_dependencies(bench_identify fathom ${FATHOM_PLUGINS})
+
+# Foreign logs (tests/support/foreign_log.h: an RK4 of the Fossen models that is
+# not fathom's) for `fathom identify`, and the per-structure timing and
+# interval-coverage study on them (docs/sysid.md).
+add_executable(make_foreign_log make_foreign_log.cc)
+target_include_directories(make_foreign_log PRIVATE ${CMAKE_SOURCE_DIR}/tests)
+add_executable(identify_coverage identify_coverage.cc)
+target_include_directories(identify_coverage PRIVATE ${CMAKE_SOURCE_DIR}/tests)
+target_link_libraries(identify_coverage PRIVATE fathom_sysid)
+target_compile_definitions(identify_coverage PRIVATE FATHOM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

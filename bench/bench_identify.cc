@@ -96,7 +96,8 @@ FitProblem MakeFitProblem(const Data& d) {
   p.prior = &d.prior;
   p.spec = MakeProblemSpec(Structure::kCoupled3, "", {});
   p.max_step = IdentifyOptions().max_step;
-  p.linear_hold = d.log.input.rfind("tau", 0) != 0;  // as Identify: zoh for a tau input
+  static const InputTable hold(d.log, InputReconstruction::kHold, p.max_step);
+  p.input = &hold;
   for (int i = 0; i < 6; ++i) p.modelled[i] = p.spec.dofs[i];
   p.modelled[6] = p.modelled[7] = p.spec.integrate_attitude;
   for (int i = 0; i < 8; ++i)

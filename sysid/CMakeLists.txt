@@ -1,10 +1,13 @@
 # System identification (docs/sysid.md): Ceres problems for added mass and
 # damping from logs. Added by the top-level CMakeLists.txt after render/.
 find_package(Ceres REQUIRED)
+find_package(GSL REQUIRED)  # chi-square and Student t quantiles (sysid/error_model.cc)
 
 add_library(fathom_sysid STATIC
   equation_error.cc
+  error_model.cc
   identify.cc
+  input_reconstruction.cc
   log_data.cc
   output_error.cc
   report.cc
@@ -14,7 +17,7 @@ add_library(fathom_sysid STATIC
 fathom_layer(fathom_sysid sysid PUBLIC)  # "sysid/..."; "sim/..." comes with fathom_sim
 target_link_libraries(fathom_sysid
   PUBLIC fathom_sim Eigen3::Eigen Ceres::ceres
-  PRIVATE PkgConfig::TINYXML2 nlohmann_json::nlohmann_json)
+  PRIVATE GSL::gsl PkgConfig::TINYXML2 nlohmann_json::nlohmann_json)
 target_compile_options(fathom_sysid PRIVATE -Wall -Wextra)
 
 # The CLI's `fathom identify` (app/identify_command.cc) and `fathom vehicle` need it.

@@ -6,7 +6,10 @@
 // with diagonal M_A = -diag(Xudot ...), D_lin = diag(Xu ...), D_quad = diag(Xuu ...)
 // (Fossen signs), g from include/fathom/math/fossen.h with the buoyancy B and
 // r_b of theta, and the Coriolis terms only in the coupled structures. Body FRD,
-// SI units; no current (nu_r = nu). Per structure (sysid/structure.h):
+// SI units. A constant current (theta's current_N/E/D, NED, m/s) enters as in
+// fathom's simulator (thesis eq. 3.10): damping and C_A act on nu_r = nu - nu_c,
+// nu_c = [R^T v_c; 0], with R from the logged attitude (FitProblem::CurrentRotation);
+// M_A multiplies nu_dot. Per structure (sysid/structure.h):
 //   decoupled  M diagonal, no Coriolis: each DOF on its own;
 //   coupled3   w = p = q = 0 and roll = pitch = 0; the u, v, r rows solve the
 //              3x3 block of M (thesis eq. 3.16, as fathom's planar mode);
@@ -46,14 +49,46 @@ Vec6<T> CoriolisTimesNu(const Eigen::Matrix<T, 3, 1>& a1, const Eigen::Matrix<T,
 }
 
 // rhs of M(theta) nu_dot = rhs for the structure at (nu, roll, pitch), wrench tau.
+// rbody: R^T (NED -> body, row-major 3x3) for the current, nullptr = no current.
 template <typename T>
 Vec6<T> ModelRhs(Structure s, const RigidBody& rb, const T* theta, const Vec6<T>& nu, const T& roll, const T& pitch,
-                 const double* tau) {
+                 const double* tau, const double* rbody = nullptr) {
   using std::abs;
+  Vec6<T> nu_r = nu;
+  if (rbody) {
+    for (int i = 0; i < 3; ++i)
+      nu_r[i] -= T(rbody[3 * i]) * theta[kCurrentN] + T(rbody[3 * i + 1]) * theta[kCurrentN + 1] +
+                 T(rbody[3 * i + 2]) * theta[kCurrentN + 2];
+    if (s == Structure::kCoupled3) nu_r[2] = T(0);
+  }
   Vec6<T> rhs;
+  if (s == Structure::kCoupled3) {
+    // Planar (w = p = q = 0, level): only the u, v and r rows, written out
+    // (the Kirchhoff form below reduced to omega = (0, 0, r); rows w, p, q 0).
+    const int dof[3] = {0, 1, 5};
+    for (int i : dof)
+      rhs[i] = theta[kThrustGain] * tau[i] + theta[HydroIndex(1, i)] * nu_r[i] +
+               theta[HydroIndex(2, i)] * nu_r[i] * abs(nu_r[i]);
+    rhs[2] = rhs[3] = rhs[4] = T(0);
+    const T& u = nu[0];
+    const T& v = nu[1];
+    const T& r = nu[5];
+    // Rigid body: a1 = (M_RB_sym nu)_xy.
+    const T a1x = T(rb.M_RB_sym(0, 0)) * u + T(rb.M_RB_sym(0, 1)) * v + T(rb.M_RB_sym(0, 5)) * r;
+    const T a1y = T(rb.M_RB_sym(1, 0)) * u + T(rb.M_RB_sym(1, 1)) * v + T(rb.M_RB_sym(1, 5)) * r;
+    rhs[0] += r * a1y;
+    rhs[1] -= r * a1x;
+    rhs[5] -= u * a1y - v * a1x;
+    // Added mass on nu_r: a1 = (-Xudot u_r, -Yvdot v_r).
+    const T b1x = -theta[0] * nu_r[0], b1y = -theta[1] * nu_r[1];
+    rhs[0] += r * b1y;
+    rhs[1] -= r * b1x;
+    rhs[5] -= nu_r[0] * b1y - nu_r[1] * b1x;
+    return rhs;
+  }
   for (int i = 0; i < 6; ++i)
-    rhs[i] = theta[kThrustGain] * tau[i] + theta[HydroIndex(1, i)] * nu[i] +
-             theta[HydroIndex(2, i)] * nu[i] * abs(nu[i]);
+    rhs[i] = theta[kThrustGain] * tau[i] + theta[HydroIndex(1, i)] * nu_r[i] +
+             theta[HydroIndex(2, i)] * nu_r[i] * abs(nu_r[i]);
   if (s != Structure::kCoupled3) {  // level and neutral in the planar rows: g = 0 there
     const Eigen::Matrix<T, 3, 1> r_g = rb.r_g.template cast<T>();
     const Eigen::Matrix<T, 3, 1> r_b(theta[kCobX], theta[kCobX + 1], theta[kCobX + 2]);
@@ -61,12 +96,16 @@ Vec6<T> ModelRhs(Structure s, const RigidBody& rb, const T* theta, const Vec6<T>
   }
   if (s == Structure::kDecoupled) return rhs;
   const Vec6<T> ma = AddedMass(theta);
-  const Mat6<T> mrb = rb.M_RB_sym.template cast<T>();
-  const Vec6<T> prb = mrb * nu;  // [a1; a2] of M_RB
+  Vec6<T> prb;  // [a1; a2] of M_RB: a constant matrix times nu, its zeros skipped
+  for (int i = 0; i < 6; ++i) {
+    prb[i] = T(0);
+    for (int j = 0; j < 6; ++j)
+      if (rb.M_RB_sym(i, j) != 0.0) prb[i] += rb.M_RB_sym(i, j) * nu[j];
+  }
   Vec6<T> pa;
-  for (int i = 0; i < 6; ++i) pa[i] = ma[i] * nu[i];
+  for (int i = 0; i < 6; ++i) pa[i] = ma[i] * nu_r[i];
   rhs -= CoriolisTimesNu<T>(prb.template head<3>(), prb.template tail<3>(), nu) +
-         CoriolisTimesNu<T>(pa.template head<3>(), pa.template tail<3>(), nu);
+         CoriolisTimesNu<T>(pa.template head<3>(), pa.template tail<3>(), nu_r);
   return rhs;
 }
 
@@ -115,16 +154,58 @@ Vec6<T> SolveAcceleration(Structure s, const RigidBody& rb, const T* theta, cons
   return M.partialPivLu().solve(rhs);
 }
 
+// SolveAcceleration with the inverse formed once per theta (a window's
+// simulation solves with the same M at every stage): diagonal when the
+// structure or the rigid body is, else the inverse of the 3x3 block
+// (coupled3) or of the 6x6 M, embedded in 6x6.
+template <typename T>
+struct MassSolver {
+  bool diagonal = true;
+  Vec6<T> inv_diag;
+  Mat6<T> inv;
+  MassSolver(Structure s, const RigidBody& rb, const T* theta) {
+    const Vec6<T> ma = AddedMass(theta);
+    diagonal = s == Structure::kDecoupled || rb.diagonal;
+    if (diagonal) {
+      for (int i = 0; i < 6; ++i) inv_diag[i] = T(1) / (rb.M_RB(i, i) + ma[i]);
+      if (s == Structure::kCoupled3) inv_diag[2] = inv_diag[3] = inv_diag[4] = T(0);
+      return;
+    }
+    inv = Mat6<T>::Zero();
+    if (s == Structure::kCoupled3) {
+      const int keep[3] = {0, 1, 5};
+      Eigen::Matrix<T, 3, 3> M3;
+      for (int i = 0; i < 3; ++i) {
+        for (int j = 0; j < 3; ++j) M3(i, j) = T(rb.M_RB(keep[i], keep[j]));
+        M3(i, i) += ma[keep[i]];
+      }
+      const Eigen::Matrix<T, 3, 3> I3 = M3.partialPivLu().inverse();
+      for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) inv(keep[i], keep[j]) = I3(i, j);
+      return;
+    }
+    Mat6<T> M = rb.M_RB.template cast<T>();
+    for (int i = 0; i < 6; ++i) M(i, i) += ma[i];
+    inv = M.partialPivLu().inverse();
+  }
+  Vec6<T> Solve(const Vec6<T>& rhs) const {
+    if (diagonal) return inv_diag.cwiseProduct(rhs);
+    return inv * rhs;
+  }
+};
+
 // Time derivative of x = [nu(6) roll pitch]. `modelled[i]` false: entry i is
 // held (derivative 0, it keeps the logged value over the interval).
 template <typename T>
 void StateDerivative(Structure s, const RigidBody& rb, const T* theta, const T* x, const double* tau,
-                     const bool* modelled, T* xdot) {
+                     const bool* modelled, T* xdot, const double* rbody = nullptr,
+                     const MassSolver<T>* mass = nullptr) {
   using std::cos;
   using std::sin;
   Vec6<T> nu;
   for (int i = 0; i < 6; ++i) nu[i] = x[i];
-  const Vec6<T> a = SolveAcceleration<T>(s, rb, theta, ModelRhs<T>(s, rb, theta, nu, x[6], x[7], tau));
+  const Vec6<T> rhs = ModelRhs<T>(s, rb, theta, nu, x[6], x[7], tau, rbody);
+  const Vec6<T> a = mass ? mass->Solve(rhs) : SolveAcceleration<T>(s, rb, theta, rhs);
   for (int i = 0; i < 6; ++i) xdot[i] = modelled[i] ? a[i] : T(0);
   if (!modelled[6] && !modelled[7]) { xdot[6] = xdot[7] = T(0); return; }  // held: rate 0 (never garbage)
   // Euler-angle rates (Fossen 2011 eq. 2.29), roll and pitch rows.
@@ -134,22 +215,32 @@ void StateDerivative(Structure s, const RigidBody& rb, const T* theta, const T* 
   xdot[7] = modelled[7] ? T(cphi * nu[4] - sphi * nu[5]) : T(0);
 }
 
-// One classic RK4 step of length h over which the wrench goes linearly from
-// tau_a to tau_b (tau_a == tau_b: zero-order hold).
+// One classic RK4 step of length h with the wrench tau_a at its start, tau_mid
+// at its middle and tau_b at its end (sysid/input_reconstruction.h); rb_a,
+// rb_mid, rb_b the current's rotations there (nullptr: no current).
+template <typename T>
+void Rk4Step(Structure s, const RigidBody& rb, const T* theta, const double* tau_a, const double* tau_mid,
+             const double* tau_b, const bool* modelled, double h, T* x, const double* rb_a = nullptr,
+             const double* rb_mid = nullptr, const double* rb_b = nullptr, const MassSolver<T>* mass = nullptr) {
+  T k1[8], k2[8], k3[8], k4[8], y[8];
+  StateDerivative<T>(s, rb, theta, x, tau_a, modelled, k1, rb_a, mass);
+  for (int i = 0; i < 8; ++i) y[i] = x[i] + T(0.5 * h) * k1[i];
+  StateDerivative<T>(s, rb, theta, y, tau_mid, modelled, k2, rb_mid, mass);
+  for (int i = 0; i < 8; ++i) y[i] = x[i] + T(0.5 * h) * k2[i];
+  StateDerivative<T>(s, rb, theta, y, tau_mid, modelled, k3, rb_mid, mass);
+  for (int i = 0; i < 8; ++i) y[i] = x[i] + T(h) * k3[i];
+  StateDerivative<T>(s, rb, theta, y, tau_b, modelled, k4, rb_b, mass);
+  for (int i = 0; i < 8; ++i) x[i] += T(h / 6.0) * (k1[i] + T(2) * k2[i] + T(2) * k3[i] + k4[i]);
+}
+
+// The same with the wrench linear from tau_a to tau_b over the step (tau_a ==
+// tau_b: zero-order hold).
 template <typename T>
 void Rk4Step(Structure s, const RigidBody& rb, const T* theta, const double* tau_a, const double* tau_b,
              const bool* modelled, double h, T* x) {
   double tau_mid[6];
   for (int i = 0; i < 6; ++i) tau_mid[i] = 0.5 * (tau_a[i] + tau_b[i]);
-  T k1[8], k2[8], k3[8], k4[8], y[8];
-  StateDerivative<T>(s, rb, theta, x, tau_a, modelled, k1);
-  for (int i = 0; i < 8; ++i) y[i] = x[i] + T(0.5 * h) * k1[i];
-  StateDerivative<T>(s, rb, theta, y, tau_mid, modelled, k2);
-  for (int i = 0; i < 8; ++i) y[i] = x[i] + T(0.5 * h) * k2[i];
-  StateDerivative<T>(s, rb, theta, y, tau_mid, modelled, k3);
-  for (int i = 0; i < 8; ++i) y[i] = x[i] + T(h) * k3[i];
-  StateDerivative<T>(s, rb, theta, y, tau_b, modelled, k4);
-  for (int i = 0; i < 8; ++i) x[i] += T(h / 6.0) * (k1[i] + T(2) * k2[i] + T(2) * k3[i] + k4[i]);
+  Rk4Step<T>(s, rb, theta, tau_a, tau_mid, tau_b, modelled, h, x);
 }
 
 }  // namespace fathom::sysid

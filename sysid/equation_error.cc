@@ -25,9 +25,12 @@ void ParameterBounds(const ModelPrior& prior, int i, double* lower, double* uppe
   } else if (i == kBuoyancy) {
     *lower = 0.0;
     *upper = 5.0 * prior.rb.W;
-  } else {
+  } else if (i < kCurrentN) {
     *lower = -1.0;
     *upper = 1.0;
+  } else {
+    *lower = -3.0;
+    *upper = 3.0;
   }
 }
 
@@ -35,6 +38,7 @@ namespace {
 
 struct Sample {
   double nu[6], nu_dot[6], roll, pitch, tau[6];
+  const double* rbody;  // the current's rotation, nullptr without
 };
 
 // Residual of one row (DOF) of one sample: its imbalance, scaled. One row per
@@ -53,11 +57,33 @@ struct ImbalanceResidual {
     Vec6<T> nu;
     for (int i = 0; i < 6; ++i) nu[i] = T(s->nu[i]);
     const Structure st = p->spec.structure;
-    const Vec6<T> rhs = ModelRhs<T>(st, p->prior->rb, theta, nu, T(s->roll), T(s->pitch), s->tau);
+    const Vec6<T> rhs = ModelRhs<T>(st, p->prior->rb, theta, nu, T(s->roll), T(s->pitch), s->tau, s->rbody);
     const Vec6<T> m_nu_dot = MassTimes<T>(st, p->prior->rb, theta, s->nu_dot);
     residual[0] = (m_nu_dot[row] - rhs[row]) / scale;
     return true;
   }
+};
+
+// The imbalance of one row when it is linear in the free entries:
+// (a . x + b) / scale, with a and b evaluated once.
+class LinearRow : public ceres::CostFunction {
+ public:
+  LinearRow(std::vector<double> a, double b) : a_(std::move(a)), b_(b) {
+    set_num_residuals(1);
+    mutable_parameter_block_sizes()->push_back(static_cast<int>(a_.size()));
+  }
+  bool Evaluate(double const* const* params, double* residual, double** jacobians) const override {
+    double r = b_;
+    for (size_t j = 0; j < a_.size(); ++j) r += a_[j] * params[0][j];
+    residual[0] = r;
+    if (jacobians && jacobians[0])
+      for (size_t j = 0; j < a_.size(); ++j) jacobians[0][j] = a_[j];
+    return true;
+  }
+
+ private:
+  std::vector<double> a_;
+  double b_;
 };
 
 }  // namespace
@@ -87,6 +113,7 @@ EquationErrorResult EquationErrorEstimate(const FitProblem& p, const Theta& base
   }
   std::array<double, 6> scale{};
   for (size_t k = 0; k < p.fit_end; ++k) {
+    samples[k].rbody = p.current_rotation.empty() ? nullptr : p.current_rotation[k].data();
     samples[k].roll = p.spec.structure == Structure::kCoupled3 ? 0.0 : log.x[k][6];
     samples[k].pitch = p.spec.structure == Structure::kCoupled3 ? 0.0 : log.x[k][7];
     for (int i = 0; i < 6; ++i) {
@@ -105,8 +132,39 @@ EquationErrorResult EquationErrorEstimate(const FitProblem& p, const Theta& base
     const int i = p.free[k];
     x[k] = i < 18 ? -0.1 * p.prior->rb.M_RB(i % 6, i % 6) : base[i];
   }
+  // The imbalance is linear in theta except for B r_b (both free) and a free
+  // current (inside the damping): then each row is evaluated with autodiff,
+  // else its coefficients once (the rows of a linear least-squares problem).
+  bool linear = !(p.spec.free[kBuoyancy] && p.spec.free[kCobX]);
+  for (int i : p.free) linear &= i < kCurrentN;
   ceres::Problem problem;
+  const size_t nf = p.free.size();
+  std::vector<double> zero(nf, 0.0), unit(nf, 0.0);
   for (size_t k = 0; k < p.fit_end; ++k) {
+    if (linear) {
+      const ImbalanceResidual f{&p, &base, &samples[k], 0, 1.0};
+      auto row = [&](const std::vector<double>& v, int dof) {
+        ImbalanceResidual g = f;
+        g.row = dof;
+        g.scale = scale[dof];
+        const double* params[1] = {v.data()};
+        double r = 0.0;
+        g(params, &r);
+        return r;
+      };
+      for (int i = 0; i < 6; ++i) {
+        if (!p.modelled[i]) continue;
+        const double b = row(zero, i);
+        std::vector<double> a(nf);
+        for (size_t j = 0; j < nf; ++j) {
+          unit[j] = 1.0;
+          a[j] = row(unit, i) - b;
+          unit[j] = 0.0;
+        }
+        problem.AddResidualBlock(new LinearRow(std::move(a), b), new ceres::HuberLoss(3.0), x.data());
+      }
+      continue;
+    }
     for (int i = 0; i < 6; ++i) {
       if (!p.modelled[i]) continue;  // only the excited DOFs' rows carry information
       auto* cost = new ceres::DynamicAutoDiffCostFunction<ImbalanceResidual, 16>(

@@ -7,6 +7,7 @@
 #include <array>
 #include <vector>
 
+#include "sysid/input_reconstruction.h"
 #include "sysid/log_data.h"
 #include "sysid/structure.h"
 
@@ -24,7 +25,10 @@ struct FitProblem {
   std::array<double, 8> sigma{};      // residual scale per state entry
   size_t fit_end = 0;                 // samples [0, fit_end) are fitted, the rest held out
   double max_step = 0.01;             // RK4 sub-step, s
-  bool linear_hold = false;           // wrench linear between samples (else held)
+  const InputTable* input = nullptr;  // the wrench at the RK4 stage times (built with max_step)
+  // R^T (NED -> body, row-major) at each sample, from the logged attitude, for
+  // the current; empty when no current is modelled (theta's current stays 0).
+  std::vector<std::array<double, 9>> current_rotation;
 
   // Full theta from the compact free vector (other entries from `base`).
   template <typename T>
@@ -53,6 +57,13 @@ std::vector<Window> MakeWindows(const LogData& log, size_t from, size_t to, doub
 // writes the state at each sample of the window into out (end - begin rows).
 void SimulateWindow(const FitProblem& p, const Theta& theta, const Window& w, const std::array<double, 8>& x0,
                     std::vector<std::array<double, 8>>* out);
+
+// The initial state of each window that fits the measurements there best with
+// theta fixed (plain least squares, a few Gauss-Newton steps from the logged
+// state, scaled by p.sigma): the validation's starting points, so that the
+// noise of one logged sample does not pass for model error.
+std::vector<std::array<double, 8>> FitWindowStates(const FitProblem& p, const Theta& theta,
+                                                   const std::vector<Window>& windows);
 
 }  // namespace fathom::sysid
 

@@ -9,16 +9,30 @@
 //      excited DOF at all is an InputError;
 //   2. equation error (sysid/equation_error.h) -> initial values;
 //   3. output error by multiple shooting (sysid/output_error.h) -> estimate;
-//   4. ceres::Covariance -> standard errors, 95 % intervals (estimate +- 1.96
-//      sigma), correlations. A parameter is flagged "not identifiable" when the
-//      covariance is singular, its relative standard error exceeds 50 %, or it
-//      is correlated beyond 0.99 with another;
-//   5. validation: the model is simulated over windows of the held-out tail
-//      (last `holdout` of the log) and of the fitted part, each from the logged
-//      state at the window start; NRMSE = RMSE / std(measured) per channel. The
-//      fit is "adequate" when, on the held-out tail, RMSE <= 2 noise + 2 % std
-//      for every channel; otherwise the report says the structure does not
-//      explain the data (e.g. a decoupled fit of a coupled vehicle).
+//   4. input reconstruction (sysid/input_reconstruction.h): hold, linear or
+//      bandlimited, the one with the lowest pass-1 cost unless forced; the
+//      report replays the final model with each;
+//   5. error model (sysid/error_model.h): Ljung-Box per channel; white ->
+//      classic covariance, else the window-HAC sandwich (never narrower) and
+//      t(G-1) intervals. Parameters pinned at a bound get no interval
+//      ("at its bound"); relative standard error > 50 % -> "not identifiable";
+//      "well determined" needs <= 5 %, a credible interval (white residuals or
+//      the widened covariance) and no |correlation| >= 0.99 with another;
+//   6. validation: the model is simulated over windows of the held-out tail
+//      (last `holdout` of the log) and of the fitted part, each from the state
+//      at the window start that fits that window best with theta fixed (not
+//      from one noisy logged sample); NRMSE = RMSE / std(measured) per channel.
+//      Model error per channel e = sqrt(max(0, RMSE_fit^2 - noise^2)). The fit
+//      is "adequate" when, for every channel, the held-out RMSE <= 1.5
+//      sqrt(noise^2 + e^2) (the held-out error is explained by the noise and
+//      the reported model error) and e <= 5 % of the channel's std;
+//   7. current: without --current, a regression of the fitted part's residuals
+//      on the direction of a constant NED current (R^T of the logged attitude)
+//      detects a current the structure cannot explain and names it.
+// A diverged fit (non-finite estimate or simulation, Ceres failure) throws
+// fathom::DivergedError: nothing is written.
+// decoupled fits each DOF on its own (p and q together when they integrate
+// the attitude), as its equations are.
 #ifndef FATHOM_SYSID_IDENTIFY_H_
 #define FATHOM_SYSID_IDENTIFY_H_
 
@@ -40,12 +54,13 @@ struct IdentifyOptions {
   EstimateOptions estimate;
   double holdout = 0.2;          // fraction of the log's samples, at its end
   double smoothing = 0.5;        // s, Savitzky-Golay window of the equation error
-  double max_step = 0.01;        // s, RK4 sub-step
-  // How the logged wrench acts between samples: "zoh" (held: a commanded
-  // wrench, e.g. scripted_wrench at the log rate) or "linear" (a measured,
-  // continuous one: thrust or RPM of thrusters with dynamics); "" = zoh for
-  // tau input, linear for thrust and rpm input.
-  std::string hold;
+  double max_step = 0.02;        // s, RK4 sub-step (one per sample at 50 Hz)
+  // How the logged wrench acts between samples: "" or "auto" (chosen from the
+  // data), or forced: "hold" ("zoh"), "linear", "bandlimited".
+  std::string input_model;
+  // "" (still water; a current is detected and reported), "fit" (a constant
+  // current estimated) or "N,E[,D]" (a known constant current, NED m/s).
+  std::string current;
   OutputErrorOptions oe;
 };
 
@@ -57,7 +72,9 @@ struct ParamResult {
   double prior = 0;              // the model file's value
   bool free = false;             // estimated (else held at the prior)
   bool identifiable = true;
-  bool well_determined = false;  // relative standard error <= 5 %
+  bool well_determined = false;  // see step 5
+  bool pinned = false;           // at one of its bounds
+  double inflation = NAN;        // robust / classic standard error
   std::string note;
 };
 
@@ -68,7 +85,19 @@ struct ChannelFit {
   double rms = 0;                // RMS of the measurement (fitted part)
   double rmse_fit = 0, nrmse_fit = 0;
   double rmse_holdout = NAN, nrmse_holdout = NAN;
+  double model_error = 0;        // sqrt(max(0, rmse_fit^2 - noise^2))
+  double std_fit = 0;            // std of the measurement (fitted part)
+  Whiteness whiteness;           // Ljung-Box of the fitted residuals
+  std::string reconstruction;    // the input reconstruction of this channel's fit
   bool adequate = true;
+};
+
+// The final model replayed with one input reconstruction.
+struct ReconstructionCheck {
+  std::string name;
+  double cost = NAN;                       // pass-1 cost (sum of the groups')
+  std::array<double, 8> rmse_fit{}, rmse_holdout{};
+  bool chosen = false;
 };
 
 struct IdentifyResult {
@@ -91,6 +120,15 @@ struct IdentifyResult {
   std::vector<std::array<double, 8>> measured, simulated;
   std::vector<double> window_starts;
   std::vector<std::string> warnings;
+  std::string reconstruction;            // chosen input reconstruction(s)
+  bool reconstruction_forced = false;
+  std::vector<ReconstructionCheck> reconstructions;
+  bool covariance_widened = false;       // the sandwich covariance is used
+  int clusters = 0;                      // windows behind the sandwich
+  double interval_quantile = 1.96;
+  std::string current;                   // "none", "fitted" or "given"
+  bool current_suspected = false;        // detected in the residuals, not modelled
+  std::array<double, 3> current_detected{};  // its estimate, NED m/s
 };
 
 // Throws fathom::InputError for a log that cannot be identified at all (too

@@ -63,10 +63,11 @@ void ParseColumnMapping(const std::string& arg, std::map<std::string, std::strin
   std::vector<std::string> known = {"t"};
   for (const char* n : kStateNames) known.push_back(n);
   for (const std::string& n : TauNames()) known.push_back(n);
+  known.push_back("yaw");
   if (std::find(known.begin(), known.end(), name) == known.end() && !IsThrusterName(name, "thrust_") &&
       !IsThrusterName(name, "rpm_"))
     throw std::invalid_argument("--map: '" + name + "' is not a quantity identify reads" + DidYouMean(name, known) +
-                                "; it reads t, u v w p q r, roll pitch, tau_X..tau_N, thrust_<i>, rpm_<i>");
+                                "; it reads t, u v w p q r, roll pitch yaw, tau_X..tau_N, thrust_<i>, rpm_<i>");
   (*map)[name] = arg.substr(eq + 1);
 }
 
@@ -131,6 +132,17 @@ LogData LoadLog(const std::string& path, const LogOptions& options, const std::a
     state_col[i] = c ? *c : -1;
   }
   d.attitude_logged = state_col[6] >= 0 && state_col[7] >= 0;
+  // Heading, for a current (optional: without it the current's direction is
+  // relative to the heading integrated from the rates).
+  int yaw_col = -1;
+  if (options.read_yaw) {
+    if (!options.true_state && !options.map.count("yaw") && index.count("yaw_meas")) {
+      yaw_col = index.at("yaw_meas");
+      d.columns["yaw"] = "yaw_meas";
+    } else if (std::optional<int> c = column("yaw")) {
+      yaw_col = *c;
+    }
+  }
 
   // Input: body wrench or per-thruster thrust/RPM.
   LogInput input = options.input;
@@ -170,6 +182,7 @@ LogData LoadLog(const std::string& path, const LogOptions& options, const std::a
     if (state_col[i] >= 0) used.push_back(state_col[i]);
   for (int c : tau_col)
     if (c >= 0) used.push_back(c);
+  if (yaw_col >= 0) used.push_back(yaw_col);
   used.insert(used.end(), thr_col.begin(), thr_col.end());
 
   std::vector<double> v(header.size());
@@ -235,6 +248,7 @@ LogData LoadLog(const std::string& path, const LogOptions& options, const std::a
       for (int i = 0; i < 6; ++i) tau[i] = tau_col[i] >= 0 ? v[tau_col[i]] : 0.0;
     }
     d.t.push_back(v[t_col]);
+    if (yaw_col >= 0) d.yaw.push_back(v[yaw_col]);
     d.x.push_back(x);
     d.tau.push_back(tau);
   }

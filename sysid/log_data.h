@@ -39,6 +39,7 @@ struct LogOptions {
   LogInput input = LogInput::kAuto;
   bool true_state = false;
   std::string model_urdf;                  // for thrust/rpm inputs
+  bool read_yaw = false;                   // read the heading `yaw` (rad) when the log has it
 };
 
 struct LogData {
@@ -54,6 +55,7 @@ struct LogData {
   std::map<std::string, std::string> columns;  // fathom name -> column used
   std::string input;                           // "tau", "thrust (8 thrusters)", ...
   bool attitude_logged = false;                // roll and pitch came from the log (else 0)
+  std::vector<double> yaw;                     // heading, rad (read_yaw and logged; else empty)
 };
 
 // needed_state: entries of [u v w p q r roll pitch] that must be in the log;

@@ -3,11 +3,13 @@
 #include <algorithm>
 #include <cmath>
 #include <memory>
+#include <stdexcept>
 
 #include <ceres/ceres.h>
 
 #include "sysid/dynamics.h"
 #include "sysid/equation_error.h"
+#include "sysid/error_model.h"
 
 namespace fathom::sysid {
 
@@ -42,29 +44,28 @@ std::vector<Window> MakeWindows(const LogData& log, size_t from, size_t to, doub
 
 namespace {
 
-// From sample k to k + 1: the wrench held (zero-order) or linear between the
-// two samples (first-order hold), in sub-steps of at most max_step.
+// From sample k to k + 1 in the sub-steps of the input table, the wrench as
+// reconstructed there; the current's rotation linear between the samples.
 template <typename T>
-void IntegrateSample(const FitProblem& p, const T* theta, size_t k, T* x) {
-  const LogData& L = *p.log;
+void IntegrateSample(const FitProblem& p, const T* theta, const MassSolver<T>& mass, size_t k, T* x) {
   for (int i = 0; i < 8; ++i)
     if (!p.modelled[i]) x[i] = T(p.Held(k, i));
-  const double dt = L.t[k + 1] - L.t[k];
-  const int n = std::max(1, static_cast<int>(std::ceil(dt / p.max_step - 1e-9)));
+  const double dt = p.log->t[k + 1] - p.log->t[k];
+  const InputTable& in = *p.input;
+  const int n = in.Substeps(k);
   const double h = dt / n;
-  if (!p.linear_hold) {
-    for (int s = 0; s < n; ++s)
-      Rk4Step<T>(p.spec.structure, p.prior->rb, theta, L.tau[k].data(), L.tau[k].data(), p.modelled.data(), h, x);
-    return;
-  }
-  double a[6], b[6];
+  const bool current = !p.current_rotation.empty();
+  double rot[3][9];
   for (int s = 0; s < n; ++s) {
-    const double fa = static_cast<double>(s) / n, fb = static_cast<double>(s + 1) / n;
-    for (int i = 0; i < 6; ++i) {
-      a[i] = L.tau[k][i] + fa * (L.tau[k + 1][i] - L.tau[k][i]);
-      b[i] = L.tau[k][i] + fb * (L.tau[k + 1][i] - L.tau[k][i]);
-    }
-    Rk4Step<T>(p.spec.structure, p.prior->rb, theta, a, b, p.modelled.data(), h, x);
+    if (current)
+      for (int j = 0; j < 3; ++j) {
+        const double f = (s + 0.5 * j) / n;
+        for (int e = 0; e < 9; ++e)
+          rot[j][e] = (1.0 - f) * p.current_rotation[k][e] + f * p.current_rotation[k + 1][e];
+      }
+    Rk4Step<T>(p.spec.structure, p.prior->rb, theta, in.At(k, 2 * s), in.At(k, 2 * s + 1), in.At(k, 2 * s + 2),
+               p.modelled.data(), h, x, current ? rot[0] : nullptr, current ? rot[1] : nullptr,
+               current ? rot[2] : nullptr, &mass);
   }
 }
 
@@ -100,10 +101,33 @@ struct WindowResidual {
     p->Expand(params[0], *base, theta);
     T x[8];
     for (int i = 0, j = 0; i < 8; ++i) x[i] = p->modelled[i] ? params[1][j++] : T(p->Held(w.begin, i));
+    const MassSolver<T> mass(p->spec.structure, p->prior->rb, theta);
     int r = 0;
     for (size_t k = w.begin; k < w.end; ++k) {
-      if (k > w.begin) IntegrateSample<T>(*p, theta, k - 1, x);
+      if (k > w.begin) IntegrateSample<T>(*p, theta, mass, k - 1, x);
       for (int c : p->channels) residual[r++] = loss->Apply(T((x[c] - T(p->log->x[k][c])) / p->sigma[c]));
+    }
+    return true;
+  }
+};
+
+// The same window with theta fixed (doubles): jets only as wide as the state.
+struct WindowStateResidual {
+  const FitProblem* p;
+  const Theta* theta;
+  Window w;
+
+  template <typename T>
+  bool operator()(T const* const* params, T* residual) const {
+    T theta_t[kNumTheta];
+    for (int i = 0; i < kNumTheta; ++i) theta_t[i] = T((*theta)[i]);
+    T x[8];
+    for (int i = 0, j = 0; i < 8; ++i) x[i] = p->modelled[i] ? params[0][j++] : T(p->Held(w.begin, i));
+    const MassSolver<T> mass(p->spec.structure, p->prior->rb, theta_t);
+    int r = 0;
+    for (size_t k = w.begin; k < w.end; ++k) {
+      if (k > w.begin) IntegrateSample<T>(*p, theta_t, mass, k - 1, x);
+      for (int c : p->channels) residual[r++] = (x[c] - T(p->log->x[k][c])) / p->sigma[c];
     }
     return true;
   }
@@ -120,8 +144,12 @@ ceres::CostFunction* MakeWindowCost(WindowResidual* f, int n_theta, int n_state,
 }
 ceres::CostFunction* WindowCost(WindowResidual* f, int n_theta, int n_state, int n_residuals) {
   const int n = n_theta + n_state;
+  if (n <= 4) return MakeWindowCost<4>(f, n_theta, n_state, n_residuals);
+  if (n <= 8) return MakeWindowCost<8>(f, n_theta, n_state, n_residuals);
   if (n <= 12) return MakeWindowCost<12>(f, n_theta, n_state, n_residuals);
   if (n <= 16) return MakeWindowCost<16>(f, n_theta, n_state, n_residuals);
+  if (n <= 20) return MakeWindowCost<20>(f, n_theta, n_state, n_residuals);
+  if (n <= 26) return MakeWindowCost<26>(f, n_theta, n_state, n_residuals);  // fossen6: 18 + 8
   return MakeWindowCost<32>(f, n_theta, n_state, n_residuals);
 }
 
@@ -150,10 +178,48 @@ void SimulateWindow(const FitProblem& p, const Theta& theta, const Window& w, co
   out->assign(w.end - w.begin, {});
   double x[8];
   for (int i = 0; i < 8; ++i) x[i] = p.modelled[i] ? x0[i] : p.Held(w.begin, i);
+  const MassSolver<double> mass(p.spec.structure, p.prior->rb, theta.data());
   for (size_t k = w.begin; k < w.end; ++k) {
-    if (k > w.begin) IntegrateSample<double>(p, theta.data(), k - 1, x);
+    if (k > w.begin) IntegrateSample<double>(p, theta.data(), mass, k - 1, x);
     for (int i = 0; i < 8; ++i) (*out)[k - w.begin][i] = x[i];
   }
+}
+
+std::vector<std::array<double, 8>> FitWindowStates(const FitProblem& p, const Theta& theta,
+                                                   const std::vector<Window>& windows) {
+  std::vector<std::array<double, 8>> x0(windows.size());
+  int n_state = 0;
+  for (bool m : p.modelled) n_state += m;
+  std::vector<double> states(windows.size() * std::max(n_state, 1));
+  for (size_t w = 0; w < windows.size(); ++w) {
+    x0[w] = p.log->x[windows[w].begin];
+    for (int i = 0, j = 0; i < 8; ++i)
+      if (p.modelled[i]) states[w * n_state + j++] = x0[w][i];
+  }
+  if (n_state == 0) return x0;
+  // One small problem per window (the windows do not share unknowns).
+  ceres::Solver::Options so;
+  so.linear_solver_type = ceres::DENSE_QR;
+  so.max_num_iterations = 4;
+  so.num_threads = 1;
+  so.logging_type = ceres::SILENT;
+  for (size_t w = 0; w < windows.size(); ++w) {
+    ceres::Problem problem;
+    auto* cost = new ceres::DynamicAutoDiffCostFunction<WindowStateResidual, 8>(
+        new WindowStateResidual{&p, &theta, windows[w]});
+    cost->AddParameterBlock(n_state);
+    cost->SetNumResiduals(static_cast<int>((windows[w].end - windows[w].begin) * p.channels.size()));
+    problem.AddResidualBlock(cost, nullptr, states.data() + w * n_state);
+    ceres::Solver::Summary summary;
+    ceres::Solve(so, &problem, &summary);
+  }
+  for (size_t w = 0; w < windows.size(); ++w)
+    for (int i = 0, j = 0; i < 8; ++i)
+      if (p.modelled[i]) {
+        const double v = states[w * n_state + j++];
+        if (std::isfinite(v)) x0[w][i] = v;
+      }
+  return x0;
 }
 
 double NoiseSigma(const LogData& log, int entry, size_t to) {
@@ -174,17 +240,18 @@ double NoiseSigma(const LogData& log, int entry, size_t to) {
   return 1.4826 * median(d) / std::sqrt(6.0);
 }
 
-OutputErrorResult OutputErrorFit(FitProblem* p, const Theta& start, const OutputErrorOptions& options) {
+OutputErrorResult OutputErrorFit(FitProblem* p, const Theta& start, const OutputErrorOptions& options,
+                                 const std::vector<const InputTable*>& candidates) {
   const LogData& L = *p->log;
   OutputErrorResult result;
+  if (candidates.empty()) throw std::invalid_argument("OutputErrorFit: no input reconstruction");
   const std::vector<Window> windows = MakeWindows(L, 0, p->fit_end, options.window);
   result.windows = static_cast<int>(windows.size());
   int n_state = 0;
   for (bool m : p->modelled) n_state += m;
 
-  // One buffer for theta and every window state, in this order: Ceres'
-  // covariance orders parameter blocks by address, so separate allocations
-  // would change its rounding from one call to the next.
+  // One buffer for theta and every window state, in this order (one
+  // allocation: the solver's results do not depend on where blocks live).
   std::vector<double> buffer(p->free.size() + windows.size() * n_state);
   struct Block {
     double* ptr;
@@ -212,13 +279,15 @@ OutputErrorResult OutputErrorFit(FitProblem* p, const Theta& start, const Output
   RobustLoss loss;
   loss.kind = options.loss == "huber" ? RobustLoss::kHuber : options.loss == "cauchy" ? RobustLoss::kCauchy : RobustLoss::kNone;
   loss.scale = options.loss_scale;
+  std::vector<ceres::ResidualBlockId> ids;
   auto build = [&](ceres::Problem* problem, bool robust) {
     loss.active = robust;
+    ids.clear();
     for (size_t w = 0; w < windows.size(); ++w) {
       ceres::CostFunction* cost =
           WindowCost(new WindowResidual{p, &start, windows[w], &loss}, static_cast<int>(th.size()), n_state,
                      static_cast<int>((windows[w].end - windows[w].begin) * p->channels.size()));
-      problem->AddResidualBlock(cost, nullptr, th.data(), x0[w].data());
+      ids.push_back(problem->AddResidualBlock(cost, nullptr, th.data(), x0[w].data()));
     }
     for (size_t k = 0; k < p->free.size(); ++k) {
       double lo, hi;
@@ -260,22 +329,52 @@ OutputErrorResult OutputErrorFit(FitProblem* p, const Theta& start, const Output
   ceres::Solver::Options so;
   so.linear_solver_type = ceres::DENSE_SCHUR;
   so.max_num_iterations = options.max_iterations;
-  so.function_tolerance = 1e-12;
-  so.gradient_tolerance = 1e-14;
-  so.parameter_tolerance = 1e-12;
+  so.function_tolerance = 1e-10;
+  so.gradient_tolerance = 1e-12;
+  so.parameter_tolerance = 1e-10;
   so.num_threads = options.threads;
   so.logging_type = ceres::SILENT;
   so.update_state_every_iteration = false;
 
-  // Pass 1: least squares with the data's noise estimate.
+  // Pass 1: least squares with the data's noise estimate, with the first
+  // candidate reconstruction.
   ceres::Solver::Summary summary;
+  auto solve = [&](bool robust, int pass, int max_iterations) {
+    ceres::Problem problem;
+    build(&problem, robust);
+    Progress cb(options, pass, result.iterations);
+    so.callbacks = {&cb};
+    so.max_num_iterations = max_iterations;
+    ceres::Solve(so, &problem, &summary);
+    result.iterations += static_cast<int>(summary.iterations.size()) - 1;
+    return summary.final_cost;
+  };
+  p->input = candidates[0];
+  result.candidate_cost.assign(candidates.size(), NAN);
+  result.candidate_cost[0] = solve(false, 1, options.max_iterations);
+  // The reconstruction that explains the data best: from pass 1's estimate,
+  // a few iterations with each other candidate (the problem is nearly
+  // quadratic there, so this is close to the candidate's own minimum).
+  size_t best = 0;
+  if (candidates.size() > 1) {
+    const std::vector<double> first = buffer;
+    std::vector<std::vector<double>> states(candidates.size());
+    states[0] = buffer;
+    for (size_t c = 1; c < candidates.size(); ++c) {
+      buffer = first;
+      p->input = candidates[c];
+      result.candidate_cost[c] = solve(false, 1, 3);
+      states[c] = buffer;
+      if (result.candidate_cost[c] < result.candidate_cost[best]) best = c;
+    }
+    buffer = states[best];
+    p->input = candidates[best];
+    if (best != 0) result.candidate_cost[best] = solve(false, 1, options.max_iterations);
+  }
+  result.reconstruction = static_cast<int>(best);
   {
     ceres::Problem problem;
     build(&problem, false);
-    Progress cb(options, 1, 0);
-    so.callbacks = {&cb};
-    ceres::Solve(so, &problem, &summary);
-    result.iterations += static_cast<int>(summary.iterations.size()) - 1;
     double ss;
     const std::array<double, 8> r = rms(&problem, &ss);
     for (int c : p->channels) p->sigma[c] = std::max(r[c], p->sigma[c] * 1e-3);
@@ -283,11 +382,15 @@ OutputErrorResult OutputErrorFit(FitProblem* p, const Theta& start, const Output
   // Pass 2: residuals scaled by their own RMS, robust loss; covariance here.
   ceres::Problem problem;
   build(&problem, true);
-  Progress cb(options, 2, result.iterations);
-  so.callbacks = {&cb};
-  ceres::Solve(so, &problem, &summary);
-  result.iterations += static_cast<int>(summary.iterations.size()) - 1;
+  {
+    Progress cb(options, 2, result.iterations);
+    so.callbacks = {&cb};
+    so.max_num_iterations = options.max_iterations;
+    ceres::Solve(so, &problem, &summary);
+    result.iterations += static_cast<int>(summary.iterations.size()) - 1;
+  }
   result.converged = summary.termination_type == ceres::CONVERGENCE;
+  result.failed = summary.termination_type == ceres::FAILURE || !std::isfinite(summary.final_cost);
   result.solver_report = summary.BriefReport();
   result.final_cost = summary.final_cost;
   double ss = 0.0;
@@ -297,20 +400,63 @@ OutputErrorResult OutputErrorFit(FitProblem* p, const Theta& start, const Output
 
   result.theta = start;
   for (size_t k = 0; k < p->free.size(); ++k) result.theta[p->free[k]] = th[k];
+  result.pinned.assign(p->free.size(), false);
+  for (size_t k = 0; k < p->free.size(); ++k) {
+    double lo, hi;
+    ParameterBounds(*p->prior, p->free[k], &lo, &hi);
+    for (double b : {lo, hi})
+      if (std::isfinite(b) && std::fabs(th[k] - b) <= 1e-9 * std::max(1.0, std::fabs(b))) result.pinned[k] = true;
+  }
 
-  if (!th.empty()) {
-    ceres::Covariance::Options co;
-    co.num_threads = options.threads;
-    co.algorithm_type = ceres::SPARSE_QR;
-    ceres::Covariance cov(co);
-    std::vector<std::pair<const double*, const double*>> blocks = {{th.data(), th.data()}};
-    if (cov.Compute(blocks, &problem)) {
-      Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> c(th.size(), th.size());
-      if (cov.GetCovarianceBlock(th.data(), th.data(), c.data())) {
-        result.covariance = c * result.residual_variance;
-        result.covariance_ok = result.covariance.allFinite();
-      }
+  // The error model: whiteness of the plain residuals, then the covariance
+  // from the Jacobian of the solver's residuals (sysid/error_model.h).
+  if (!th.empty() && !result.failed) {
+    ceres::Problem::EvaluateOptions eo;
+    eo.num_threads = options.threads;
+    eo.residual_blocks = ids;
+    eo.parameter_blocks = {th.data()};
+    for (const Block& b : x0) eo.parameter_blocks.push_back(b.data());
+    const int nc = static_cast<int>(p->channels.size());
+    std::vector<double> r;
+    loss.active = false;
+    problem.Evaluate(eo, nullptr, &r, nullptr, nullptr);
+    std::vector<Eigen::VectorXd> plain;
+    size_t row = 0;
+    for (const Window& w : windows) {
+      const size_t m = (w.end - w.begin) * nc;
+      plain.push_back(Eigen::Map<const Eigen::VectorXd>(r.data() + row, static_cast<Eigen::Index>(m)));
+      row += m;
     }
+    result.whiteness = LjungBox(plain, nc);
+    bool white = true;
+    for (const Whiteness& wh : result.whiteness) white &= wh.white;
+    loss.active = true;
+    ceres::CRSMatrix J;
+    problem.Evaluate(eo, nullptr, &r, nullptr, &J);
+    std::vector<WindowJacobian> wj(windows.size());
+    row = 0;
+    const int nt = static_cast<int>(th.size());
+    for (size_t w = 0; w < windows.size(); ++w) {
+      const int m = static_cast<int>((windows[w].end - windows[w].begin) * nc);
+      WindowJacobian& b = wj[w];
+      b.r = Eigen::Map<const Eigen::VectorXd>(r.data() + row, m);
+      b.A = Eigen::MatrixXd::Zero(m, nt);
+      b.B = Eigen::MatrixXd::Zero(m, n_state);
+      b.follows_previous = w > 0 && windows[w - 1].end == windows[w].begin;
+      const int c0 = nt + static_cast<int>(w) * n_state;
+      for (int i = 0; i < m; ++i)
+        for (int e = J.rows[row + i]; e < J.rows[row + i + 1]; ++e) {
+          const int col = J.cols[e];
+          if (col < nt) b.A(i, col) = J.values[e];
+          else if (col >= c0 && col < c0 + n_state) b.B(i, col - c0) = J.values[e];
+        }
+      row += m;
+    }
+    std::vector<bool> active(th.size());
+    for (size_t k = 0; k < th.size(); ++k) active[k] = !result.pinned[k];
+    result.cov = EstimateCovariance(wj, active, white);
+    result.covariance_ok = result.cov.ok;
+    result.covariance = result.cov.used;
   }
   return result;
 }

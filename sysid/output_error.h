@@ -15,8 +15,12 @@
 // data (FitProblem::noise, from NoiseSigma), then, after a first solve, the RMS
 // residual of that channel.
 //
-// Covariance: ceres::Covariance of theta (the window states are marginalised),
-// scaled by the residual variance s^2 = sum r^2 / (N - n_params).
+// Input reconstruction: the fit runs pass 1 with each candidate wrench
+// reconstruction (sysid/input_reconstruction.h; the first fully, the others 3
+// iterations from its estimate, where the problem is nearly quadratic) and
+// keeps the one with the lowest cost.
+// Error model and covariance: sysid/error_model.h (Ljung-Box per channel; the
+// classic or the window-HAC sandwich covariance, window states marginalised).
 #ifndef FATHOM_SYSID_OUTPUT_ERROR_H_
 #define FATHOM_SYSID_OUTPUT_ERROR_H_
 
@@ -25,6 +29,7 @@
 
 #include <Eigen/Dense>
 
+#include "sysid/error_model.h"
 #include "sysid/fit_problem.h"
 
 namespace fathom::sysid {
@@ -47,12 +52,20 @@ struct OutputErrorResult {
   double residual_variance = 0.0;   // s^2 of the normalised residuals
   std::array<double, 8> rms{};      // RMS residual per state entry (fitted part, fitted x0)
   bool covariance_ok = false;
-  Eigen::MatrixXd covariance;       // of the free entries (p.free order), scaled by s^2
+  Eigen::MatrixXd covariance;       // of the free entries (p.free order): cov.used
+  ThetaCovariance cov;              // classic, robust, which one is used, why
+  std::vector<Whiteness> whiteness; // per fitted channel (p.channels order)
+  std::vector<bool> pinned;         // free entry at one of its bounds (no covariance)
+  int reconstruction = 0;           // index of the chosen candidate
+  std::vector<double> candidate_cost;  // pass-1 cost with each candidate
   std::string solver_report;        // Ceres' brief report of the last pass
   bool converged = false;
+  bool failed = false;              // Ceres failed or the cost is not finite
 };
 
-OutputErrorResult OutputErrorFit(FitProblem* p, const Theta& start, const OutputErrorOptions& options);
+// Sets p->input to the chosen candidate.
+OutputErrorResult OutputErrorFit(FitProblem* p, const Theta& start, const OutputErrorOptions& options,
+                                 const std::vector<const InputTable*>& candidates);
 
 // Robust noise level of a channel: 1.4826 MAD of the second differences / sqrt(6)
 // (exact for white noise on a smooth signal; steps in the input only touch a few

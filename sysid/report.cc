@@ -53,6 +53,8 @@ void WriteIdentifiedJson(const std::string& path, const IdentifyResult& r, const
     e["estimated"] = p.free;
     e["identifiable"] = p.identifiable;
     e["well_determined"] = p.well_determined;
+    e["at_bound"] = p.pinned;
+    e["std_error_inflation"] = Num(p.inflation);
     if (!p.note.empty()) e["note"] = p.note;
     params[p.name] = e;
   }
@@ -74,8 +76,37 @@ void WriteIdentifiedJson(const std::string& path, const IdentifyResult& r, const
   for (const ChannelFit& f : r.channels)
     fit[f.name] = {{"nrmse_holdout", Num(f.nrmse_holdout)}, {"rmse_holdout", Num(f.rmse_holdout)},
                    {"nrmse_fit", Num(f.nrmse_fit)},         {"rmse_fit", Num(f.rmse_fit)},
-                   {"noise_sigma", Num(f.noise)},           {"adequate", f.adequate}};
+                   {"noise_sigma", Num(f.noise)},           {"model_error", Num(f.model_error)},
+                   {"input_reconstruction", f.reconstruction},
+                   {"ljung_box", {{"q", Num(f.whiteness.q)}, {"p", Num(f.whiteness.p)}, {"lags", f.whiteness.lags},
+                                  {"rho1", Num(f.whiteness.rho1)}, {"white", f.whiteness.white}}},
+                   {"adequate", f.adequate}};
   j["fit"] = fit;
+  nlohmann::ordered_json recon;
+  recon["chosen"] = r.reconstruction;
+  recon["forced"] = r.reconstruction_forced;
+  nlohmann::ordered_json replay = nlohmann::ordered_json::object();
+  for (const ReconstructionCheck& k : r.reconstructions) {
+    nlohmann::ordered_json e;
+    e["pass1_cost"] = Num(k.cost);
+    e["chosen"] = k.chosen;
+    nlohmann::ordered_json fit_rmse = nlohmann::ordered_json::object(), hold_rmse = nlohmann::ordered_json::object();
+    for (const ChannelFit& f : r.channels) {
+      fit_rmse[f.name] = Num(k.rmse_fit[f.entry]);
+      hold_rmse[f.name] = Num(k.rmse_holdout[f.entry]);
+    }
+    e["rmse_fit"] = fit_rmse;
+    e["rmse_holdout"] = hold_rmse;
+    replay[k.name] = e;
+  }
+  recon["replay"] = replay;
+  j["input_reconstruction"] = recon;
+  j["error_model"] = {{"covariance", r.covariance_widened ? "window_hac_sandwich" : "classic"},
+                      {"windows", r.clusters},
+                      {"interval_quantile", r.interval_quantile}};
+  j["current"] = {{"model", r.current},
+                  {"suspected", r.current_suspected},
+                  {"detected_ned", {r.current_detected[0], r.current_detected[1], r.current_detected[2]}}};
   j["adequate"] = r.adequate;
   j["verdict"] = r.verdict;
   j["solver"] = {{"equation_error_iterations", r.ee_iterations},
@@ -110,11 +141,20 @@ void WriteReportMarkdown(const std::string& path, const IdentifyResult& r, const
      << r.windows << " windows of " << G(c.options.oe.window) << " s, " << c.options.oe.loss << " loss) "
      << r.oe_iterations << " iterations, " << (r.converged ? "converged" : "NOT converged") << ", " << G(r.seconds, 3)
      << " s\n\n";
+  md << "- input reconstruction: **" << r.reconstruction << "** ("
+     << (r.reconstruction_forced ? "forced with --input-model" : "chosen from the data: lowest pass-1 cost") << ")\n";
+  md << "- error model: " << (r.covariance_widened ? "residuals correlated in time, so the covariance is the window "
+                                                     "sandwich (HAC) over " + std::to_string(r.clusters) +
+                                                     " windows and the intervals are +-" + G(r.interval_quantile, 3) +
+                                                     " sigma (Student t)"
+                                                   : std::string("residuals white (Ljung-Box), classic covariance"))
+     << "\n- current: " << r.current << "\n\n";
   md << "**Verdict: " << r.verdict << "**\n\n";
   for (const std::string& w : r.warnings) md << "> warning: " << w << "\n\n";
 
   md << "## Parameters\n\n| parameter | value | std error | 95 % interval | initial (equation error) | model file | unit | |\n"
         "|---|---|---|---|---|---|---|---|\n";
+  // (std error "–": none, e.g. at a bound)
   for (const ParamResult& p : r.params) {
     md << "| " << p.name << (p.gz.empty() ? "" : " (" + p.gz + ")") << " | " << G(p.value, 6) << " | "
        << G(p.std_error, 3) << " | " << (std::isfinite(p.lo) ? "[" + G(p.lo, 5) + ", " + G(p.hi, 5) + "]" : "–")
@@ -122,11 +162,27 @@ void WriteReportMarkdown(const std::string& path, const IdentifyResult& r, const
        << (!p.free ? "held: " + p.note : p.identifiable ? p.note : "**" + p.note + "**") << " |\n";
   }
   md << "\n## Fit per channel\n\nWindow simulations from the logged state at each window start; "
-        "NRMSE = RMSE / std(measured). Adequate: held-out RMSE <= 2 noise + 2 % std.\n\n"
-        "| channel | NRMSE held out | NRMSE fitted | RMSE held out | noise sigma | adequate |\n|---|---|---|---|---|---|\n";
+        "NRMSE = RMSE / std(measured); model error = sqrt(RMSE fitted^2 - noise^2). Adequate: held-out RMSE <= "
+        "1.5 sqrt(noise^2 + model error^2) and model error <= 5 % of the std. Ljung-Box over 20 lags.\n\n"
+        "| channel | NRMSE held out | NRMSE fitted | RMSE held out | noise sigma | model error | Ljung-Box p | "
+        "lag-1 autocorrelation | adequate |\n|---|---|---|---|---|---|---|---|---|\n";
   for (const ChannelFit& f : r.channels)
     md << "| " << f.name << " | " << G(100 * f.nrmse_holdout, 3) << " % | " << G(100 * f.nrmse_fit, 3) << " % | "
-       << G(f.rmse_holdout, 3) << " | " << G(f.noise, 3) << " | " << (f.adequate ? "yes" : "**no**") << " |\n";
+       << G(f.rmse_holdout, 3) << " | " << G(f.noise, 3) << " | " << G(f.model_error, 3) << " | "
+       << G(f.whiteness.p, 3) << (f.whiteness.white ? "" : " (correlated)") << " | " << G(f.whiteness.rho1, 3)
+       << " | " << (f.adequate ? "yes" : "**no**") << " |\n";
+  md << "\n## Input reconstruction\n\nThe final model replayed with each reconstruction of the wrench between "
+        "samples (window simulations, RMSE per channel; pass-1 cost: the fit's cost with that reconstruction).\n\n"
+        "| reconstruction | pass-1 cost |";
+  for (const ChannelFit& f : r.channels) md << " RMSE " << f.name << " fitted | RMSE " << f.name << " held out |";
+  md << "\n|---|---|";
+  for (size_t k = 0; k < r.channels.size(); ++k) md << "---|---|";
+  md << "\n";
+  for (const ReconstructionCheck& k : r.reconstructions) {
+    md << "| " << (k.chosen ? "**" + k.name + "** (chosen)" : k.name) << " | " << G(k.cost, 5) << " |";
+    for (const ChannelFit& f : r.channels) md << " " << G(k.rmse_fit[f.entry], 3) << " | " << G(k.rmse_holdout[f.entry], 3) << " |";
+    md << "\n";
+  }
   if (r.covariance_ok && r.correlation.rows() > 1) {
     md << "\n## Correlation of the estimates\n\n|";
     for (int k : r.free) md << " | " << r.params[k].name;

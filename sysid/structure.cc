@@ -29,6 +29,7 @@ const std::array<ParamInfo, kNumTheta>& Parameters() {
       {"Kpp", "kPabsP", "kg m^2"}, {"Mqq", "mQabsQ", "kg m^2"}, {"Nrr", "nRabsR", "kg m^2"},
       {"thrust_gain", "", "-"}, {"B", "", "N"},
       {"x_b", "", "m"}, {"y_b", "", "m"}, {"z_b", "", "m"},
+      {"current_N", "", "m/s"}, {"current_E", "", "m/s"}, {"current_D", "", "m/s"},
   }};
   return kParams;
 }
@@ -162,6 +163,10 @@ ProblemSpec MakeProblemSpec(Structure s, const std::string& dofs, const Estimate
   spec.free[kThrustGain] = estimate.thrust_gain;
   spec.free[kBuoyancy] = estimate.buoyancy;
   for (int i = 0; i < 3; ++i) spec.free[kCobX + i] = estimate.cob;
+  // Horizontal current for every structure; the vertical one only where heave
+  // is modelled with the attitude (fossen6: w and the restoring terms).
+  spec.free[kCurrentN] = spec.free[kCurrentN + 1] = estimate.current;
+  spec.free[kCurrentN + 2] = estimate.current && s == Structure::kFossen6;
   return spec;
 }
 

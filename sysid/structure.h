@@ -24,6 +24,8 @@
 //   18    thrust_gain                           -                  (default 1)
 //   19    B                                     N
 //   20-22 x_b y_b z_b                           m, body FRD about the origin
+//   23-25 current_N current_E current_D         m/s, a constant current in NED
+//                                               (--current; default 0)
 #ifndef FATHOM_SYSID_STRUCTURE_H_
 #define FATHOM_SYSID_STRUCTURE_H_
 
@@ -37,10 +39,11 @@ namespace fathom::sysid {
 
 enum class Structure { kDecoupled, kCoupled3, kFossen6 };
 
-constexpr int kNumTheta = 23;
+constexpr int kNumTheta = 26;
 constexpr int kThrustGain = 18;
 constexpr int kBuoyancy = 19;
 constexpr int kCobX = 20;
+constexpr int kCurrentN = 23;
 using Theta = std::array<double, kNumTheta>;
 
 struct ParamInfo {
@@ -93,6 +96,7 @@ struct EstimateOptions {
   bool thrust_gain = false;
   bool buoyancy = false;  // fossen6 only
   bool cob = false;       // fossen6 only
+  bool current = false;   // a constant current: N, E (and D with fossen6)
 };
 // dofs: "" = the structure's default (decoupled: u v r... see .cc), else a
 // comma list of u v w p q r or "all". Throws std::invalid_argument with what is

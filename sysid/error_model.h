@@ -1,0 +1,73 @@
+// The error model of the output-error estimate: are the residuals white, and
+// which covariance of theta do they support.
+//
+// Whiteness: the Ljung-Box statistic per fitted channel,
+//   Q = n (n + 2) sum_{l=1..L} rho_l^2 / (n - l),
+// with rho_l the lag-l autocorrelation of the channel's residuals, pairs taken
+// within a multiple-shooting window only (the windows restart from free
+// states), n the channel's residual count and L = 20 lags (0.4 s at 50 Hz).
+// Under white residuals Q ~ chi^2(L); p = P(chi^2(L) > Q) (GSL). A channel is
+// called correlated when p < 0.01.
+//
+// Covariance (theta's free entries, the window states marginalised): with the
+// Jacobian [A_w B_w] of window w's residuals r_w (theta columns A_w, its own
+// initial state B_w), the theta part with the window state projected out is
+//   At_w = (I - B_w (B_w' B_w)^+ B_w') A_w,  H = sum_w At_w' At_w.
+//   classic  s^2 H^-1, s^2 = sum r^2 / (N - n_theta - n_states): right for white
+//            residuals (what ceres::Covariance gives);
+//   robust   G/(G-1) H^-1 S H^-1 with the window scores g_w = At_w' r_w and
+//            S = sum_w g_w g_w' + 1/2 sum_{adjacent w, w+1} (g_w g_w+1' + g_w+1 g_w'):
+//            a heteroscedasticity-and-autocorrelation-consistent sandwich whose
+//            blocks are the shooting windows (all correlation inside a window,
+//            Bartlett weight 1/2 between neighbours of one segment; Newey & West
+//            1987, Cameron & Miller 2015 for the G/(G-1) and t(G-1) corrections).
+// Why this and not a block bootstrap over the windows: it is the analytic
+// counterpart of that bootstrap (the same blocks) for the price of one
+// Jacobian, where the bootstrap needs a refit per replicate (hundreds of
+// seconds against the 5 s budget), and it needs no random numbers.
+// When every channel is white the classic covariance is used; otherwise the
+// robust one, never narrower than the classic per parameter, and intervals use
+// Student's t with G - 1 degrees of freedom (the sandwich is estimated from G
+// window scores).
+#ifndef FATHOM_SYSID_ERROR_MODEL_H_
+#define FATHOM_SYSID_ERROR_MODEL_H_
+
+#include <vector>
+
+#include <Eigen/Dense>
+
+namespace fathom::sysid {
+
+// One window's residuals (sample-major: sample j, channel c at j * channels + c)
+// and their Jacobian with respect to theta (A) and the window's state (B).
+struct WindowJacobian {
+  Eigen::VectorXd r;
+  Eigen::MatrixXd A, B;
+  bool follows_previous = false;  // starts where the previous window ends (same segment)
+};
+
+struct Whiteness {
+  double q = 0.0, p = 1.0;  // Ljung-Box statistic and p-value
+  double rho1 = 0.0;        // lag-1 autocorrelation
+  int lags = 0;
+  bool white = true;        // p >= 0.01
+};
+// Per channel; plain (non-robust) residuals, same layout as WindowJacobian::r.
+std::vector<Whiteness> LjungBox(const std::vector<Eigen::VectorXd>& residuals, int channels, int lags = 20);
+
+struct ThetaCovariance {
+  bool ok = false;               // H invertible
+  Eigen::MatrixXd classic, robust, used;
+  bool widened = false;          // `used` is the robust one
+  double s2 = 0.0;               // residual variance
+  int clusters = 0;              // G
+  double quantile = 1.96;        // of the 95 % interval
+  Eigen::VectorXd inflation;     // sqrt(robust_ii / classic_ii)
+};
+// `active`: columns of A that take part (parameters pinned at a bound do not).
+ThetaCovariance EstimateCovariance(const std::vector<WindowJacobian>& windows, const std::vector<bool>& active,
+                                   bool residuals_white);
+
+}  // namespace fathom::sysid
+
+#endif  // FATHOM_SYSID_ERROR_MODEL_H_
