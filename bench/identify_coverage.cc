@@ -4,7 +4,7 @@
 // is generated, identified (auto input reconstruction, as the CLI does) and
 // every free parameter compared with the truth.
 //   build/bin/identify_coverage [--structure coupled3|fossen6|decoupled] [--noise SIGMA]
-//       [--seeds N] [--first-seed K] [--duration S] [--table]
+//       [--seeds N] [--first-seed K] [--duration S] [--max-step S] [--table]
 // --table prints, per seed, parameter, truth, estimate, error, 95 % interval,
 // covered. The summary line counts "well-excited" parameters: estimated,
 // identifiable and not at a bound (identify's own flags, truth-blind).
@@ -31,6 +31,7 @@ int main(int argc, char** argv) {
   double noise = 0.0, duration = 180.0;
   int seeds = 5, first = 1;
   bool table = false;
+  double max_step = IdentifyOptions().max_step;
   for (int i = 1; i < argc; ++i) {
     const std::string k = argv[i];
     auto next = [&]() { return i + 1 < argc ? std::string(argv[++i]) : std::string(); };
@@ -40,6 +41,7 @@ int main(int argc, char** argv) {
     else if (k == "--first-seed") first = std::atoi(next().c_str());
     else if (k == "--duration") duration = std::atof(next().c_str());
     else if (k == "--table") table = true;
+    else if (k == "--max-step") max_step = std::atof(next().c_str());
     else {
       std::fprintf(stderr, "identify_coverage: unknown option %s\n", k.c_str());
       return 2;
@@ -71,6 +73,7 @@ int main(int argc, char** argv) {
     const LogData log = LoadLog(csv, lo, need, spec.dofs);
     IdentifyOptions opt;
     opt.structure = s;
+    opt.max_step = max_step;
     const auto t0 = std::chrono::steady_clock::now();
     const IdentifyResult r = Identify(log, prior, opt);
     const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -26,7 +26,7 @@ target_link_libraries(fathom PRIVATE fathom_sysid)
 if(FATHOM_BUILD_TESTS)
   find_package(GTest REQUIRED)
   include(GoogleTest)
-  foreach(t savitzky_golay log_data structure urdf_writeback thruster_wrench identify_validation)
+  foreach(t savitzky_golay log_data structure urdf_writeback thruster_wrench identify_validation identify_foreign)
     fathom_test(test_sysid_${t} ${CMAKE_SOURCE_DIR}/tests/sysid/test_${t}.cc)
     target_link_libraries(test_sysid_${t} PRIVATE fathom_sysid)
     # Tests that make their logs by running worlds/sysid/ with the CLI.

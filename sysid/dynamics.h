@@ -48,6 +48,21 @@ Vec6<T> CoriolisTimesNu(const Eigen::Matrix<T, 3, 1>& a1, const Eigen::Matrix<T,
   return math::CoriolisTimesNuT<T>(a1, a2, nu);
 }
 
+// rhs -= C(M, nu) nu for the momenta a = [a1; a2] of M (CoriolisTimesNu
+// written out on scalars, without Eigen temporaries of jets):
+// C nu = [w x a1; v x a1 + w x a2], nu = [v; w].
+template <typename T>
+void SubtractCoriolis(const T* a, const T* nu, Vec6<T>* rhs) {
+  const T &u = nu[0], &v = nu[1], &w = nu[2], &p = nu[3], &q = nu[4], &r = nu[5];
+  const T &a1x = a[0], &a1y = a[1], &a1z = a[2], &a2x = a[3], &a2y = a[4], &a2z = a[5];
+  (*rhs)[0] -= q * a1z - r * a1y;
+  (*rhs)[1] -= r * a1x - p * a1z;
+  (*rhs)[2] -= p * a1y - q * a1x;
+  (*rhs)[3] -= v * a1z - w * a1y + q * a2z - r * a2y;
+  (*rhs)[4] -= w * a1x - u * a1z + r * a2x - p * a2z;
+  (*rhs)[5] -= u * a1y - v * a1x + p * a2y - q * a2x;
+}
+
 // rhs of M(theta) nu_dot = rhs for the structure at (nu, roll, pitch), wrench tau.
 // rbody: R^T (NED -> body, row-major 3x3) for the current, nullptr = no current.
 template <typename T>
@@ -104,8 +119,8 @@ Vec6<T> ModelRhs(Structure s, const RigidBody& rb, const T* theta, const Vec6<T>
   }
   Vec6<T> pa;
   for (int i = 0; i < 6; ++i) pa[i] = ma[i] * nu_r[i];
-  rhs -= CoriolisTimesNu<T>(prb.template head<3>(), prb.template tail<3>(), nu) +
-         CoriolisTimesNu<T>(pa.template head<3>(), pa.template tail<3>(), nu_r);
+  SubtractCoriolis<T>(prb.data(), nu.data(), &rhs);
+  SubtractCoriolis<T>(pa.data(), nu_r.data(), &rhs);
   return rhs;
 }
 

@@ -75,6 +75,7 @@ ThetaCovariance EstimateCovariance(const std::vector<WindowJacobian>& windows, c
   if (n == 0 || windows.empty()) return out;
   Eigen::MatrixXd H = Eigen::MatrixXd::Zero(n, n);
   std::vector<Eigen::VectorXd> g;
+  std::vector<Eigen::MatrixXd> Hw;
   double ss = 0.0;
   double rows = 0.0, states = 0.0;
   for (const WindowJacobian& w : windows) {
@@ -85,7 +86,8 @@ ThetaCovariance EstimateCovariance(const std::vector<WindowJacobian>& windows, c
       const Eigen::MatrixXd BtA = w.B.transpose() * A;
       A -= w.B * BtB.completeOrthogonalDecomposition().solve(BtA);
     }
-    H.noalias() += A.transpose() * A;
+    Hw.push_back(A.transpose() * A);
+    H.noalias() += Hw.back();
     g.push_back(A.transpose() * w.r);
     ss += w.r.squaredNorm();
     rows += static_cast<double>(w.r.size());
@@ -96,18 +98,32 @@ ThetaCovariance EstimateCovariance(const std::vector<WindowJacobian>& windows, c
   const double dof = rows - static_cast<double>(n) - states;
   out.s2 = dof > 0 ? ss / dof : 0.0;
   const Eigen::MatrixXd classic = out.s2 * Hinv;
-  Eigen::MatrixXd S = Eigen::MatrixXd::Zero(n, n);
+  // Leave-one-window-out shifts d_w = (H - H_w)^-1 g_w (the one-step
+  // jackknife, CR3): with a few dozen windows the plain sandwich H^-1 S H^-1
+  // is biased low; the jackknife corrects for each window's own leverage.
+  std::vector<Eigen::VectorXd> d(g.size());
   for (size_t w = 0; w < g.size(); ++w) {
-    S.noalias() += g[w] * g[w].transpose();
+    const Eigen::LDLT<Eigen::MatrixXd> ldlt(H - Hw[w]);
+    d[w] = ldlt.info() == Eigen::Success ? Eigen::VectorXd(ldlt.solve(g[w])) : Eigen::VectorXd(Hinv * g[w]);
+    if (!d[w].allFinite()) d[w] = Hinv * g[w];
+  }
+  Eigen::MatrixXd S = Eigen::MatrixXd::Zero(n, n);
+  for (size_t w = 0; w < d.size(); ++w) {
+    S.noalias() += d[w] * d[w].transpose();
     if (w > 0 && windows[w].follows_previous)
-      S.noalias() += 0.5 * (g[w] * g[w - 1].transpose() + g[w - 1] * g[w].transpose());
+      S.noalias() += 0.5 * (d[w] * d[w - 1].transpose() + d[w - 1] * d[w].transpose());
   }
   const double G = static_cast<double>(g.size());
   out.clusters = static_cast<int>(g.size());
-  const Eigen::MatrixXd robust = (G > 1 ? G / (G - 1) : 1.0) * Hinv * S * Hinv;
-  // The sandwich, never narrower than the classic per parameter.
+  const Eigen::MatrixXd robust = (G > 1 ? (G - 1) / G : 1.0) * S;
+  // Never narrower than either per parameter: the classic covariance is
+  // right for white residuals, and the jackknife sandwich guards against
+  // correlation the Ljung-Box test misses (in one parameter's direction, or
+  // between channels); with white residuals the two agree up to the
+  // sandwich's scatter. Correlated residuals: the sandwich's correlations and
+  // t(G-1) intervals.
   Eigen::MatrixXd used = classic;
-  if (!residuals_white) {
+  {
     Eigen::VectorXd sd(n);
     for (Eigen::Index i = 0; i < n; ++i) sd[i] = std::sqrt(std::max(robust(i, i), classic(i, i)));
     for (Eigen::Index i = 0; i < n; ++i)
@@ -115,8 +131,14 @@ ThetaCovariance EstimateCovariance(const std::vector<WindowJacobian>& windows, c
         const double rij = robust(i, j) / std::sqrt(robust(i, i) * robust(j, j));
         used(i, j) = (std::isfinite(rij) ? rij : (i == j ? 1.0 : 0.0)) * sd[i] * sd[j];
       }
-    out.widened = true;
-    out.quantile = G > 1 ? gsl_cdf_tdist_Pinv(0.975, G - 1) : 1.96;
+    if (!residuals_white) {
+      out.widened = true;
+      out.quantile = G > 1 ? gsl_cdf_tdist_Pinv(0.975, G - 1) : 1.96;
+    } else {
+      for (Eigen::Index i = 0; i < n; ++i)
+        for (Eigen::Index j = 0; j < n; ++j)
+          used(i, j) = classic(i, j) / std::sqrt(classic(i, i) * classic(j, j)) * sd[i] * sd[j];
+    }
   }
   for (Eigen::Index a = 0; a < n; ++a) {
     out.inflation[cols[a]] = std::sqrt(robust(a, a) / classic(a, a));

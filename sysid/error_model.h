@@ -15,20 +15,23 @@
 //   At_w = (I - B_w (B_w' B_w)^+ B_w') A_w,  H = sum_w At_w' At_w.
 //   classic  s^2 H^-1, s^2 = sum r^2 / (N - n_theta - n_states): right for white
 //            residuals (what ceres::Covariance gives);
-//   robust   G/(G-1) H^-1 S H^-1 with the window scores g_w = At_w' r_w and
-//            S = sum_w g_w g_w' + 1/2 sum_{adjacent w, w+1} (g_w g_w+1' + g_w+1 g_w'):
-//            a heteroscedasticity-and-autocorrelation-consistent sandwich whose
-//            blocks are the shooting windows (all correlation inside a window,
-//            Bartlett weight 1/2 between neighbours of one segment; Newey & West
-//            1987, Cameron & Miller 2015 for the G/(G-1) and t(G-1) corrections).
+//   robust   (G-1)/G sum_w d_w d_w' + 1/2 sum_{adjacent w, w+1} (d_w d_w+1' + d_w+1 d_w'),
+//            d_w = (H - At_w' At_w)^-1 At_w' r_w: a heteroscedasticity-and-
+//            autocorrelation-consistent sandwich whose blocks are the shooting
+//            windows (all correlation inside a window, Bartlett weight 1/2
+//            between neighbours of one segment; Newey & West 1987), in its
+//            jackknife form (CR3; MacKinnon & White 1985, Cameron & Miller 2015),
+//            which the plain H^-1 (sum g_w g_w') H^-1 underestimates with a few
+//            dozen windows; intervals with t(G-1).
 // Why this and not a block bootstrap over the windows: it is the analytic
 // counterpart of that bootstrap (the same blocks) for the price of one
 // Jacobian, where the bootstrap needs a refit per replicate (hundreds of
 // seconds against the 5 s budget), and it needs no random numbers.
-// When every channel is white the classic covariance is used; otherwise the
-// robust one, never narrower than the classic per parameter, and intervals use
-// Student's t with G - 1 degrees of freedom (the sandwich is estimated from G
-// window scores).
+// Used: per parameter the larger of the two standard errors (the sandwich
+// guards against correlation the test misses); when every channel is white
+// with the classic correlations and normal intervals, otherwise ("widened")
+// with the sandwich's correlations and Student's t with G - 1 degrees of
+// freedom (the sandwich is estimated from G windows).
 #ifndef FATHOM_SYSID_ERROR_MODEL_H_
 #define FATHOM_SYSID_ERROR_MODEL_H_
 

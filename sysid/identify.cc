@@ -134,9 +134,10 @@ IdentifyResult Identify(const LogData& log, const ModelPrior& prior, const Ident
   p.max_step = options.max_step;
   std::vector<InputReconstruction> order;
   if (options.input_model.empty() || options.input_model == "auto") {
-    // The likelier one first (it is fitted fully, the others checked from it).
+    // The likelier one first (it is fitted fully, the others checked from
+    // it): a logged wrench is most often a continuous signal sampled.
     if (log.input.rfind("tau", 0) == 0)
-      order = {InputReconstruction::kHold, InputReconstruction::kBandLimited, InputReconstruction::kLinear};
+      order = {InputReconstruction::kBandLimited, InputReconstruction::kHold, InputReconstruction::kLinear};
     else
       order = {InputReconstruction::kLinear, InputReconstruction::kBandLimited, InputReconstruction::kHold};
   } else {

@@ -24,14 +24,7 @@ InputReconstruction ParseReconstruction(const std::string& s) {
 
 namespace {
 
-constexpr int kLanczos = 6;  // taps each side
-
-double Lanczos(double x) {
-  if (x == 0.0) return 1.0;
-  if (std::fabs(x) >= kLanczos) return 0.0;
-  const double px = M_PI * x;
-  return kLanczos * std::sin(px) * std::sin(px / kLanczos) / (px * px);
-}
+constexpr long kPoints = 12;  // Lagrange nodes (degree 11)
 
 }  // namespace
 
@@ -72,15 +65,19 @@ InputTable::InputTable(const LogData& log, InputReconstruction r, double max_ste
             break;
           }
           out.fill(0.0);
-          double wsum = 0.0;
+          // The kPoints samples around the interval, shifted to stay inside
+          // the segment (fewer when the segment is shorter).
           const long lo = static_cast<long>(seg_begin[k]), hi = static_cast<long>(seg_end[k]) - 1;
-          for (long i = static_cast<long>(k) - kLanczos + 1; i <= static_cast<long>(k) + kLanczos; ++i) {
-            const double w = Lanczos(static_cast<double>(k) + f - static_cast<double>(i));
-            const size_t src = static_cast<size_t>(std::clamp(i, lo, hi));
-            for (int d = 0; d < 6; ++d) out[d] += w * log.tau[src][d];
-            wsum += w;
+          const long m = std::min(kPoints, hi - lo + 1);
+          long first = static_cast<long>(k) - (m / 2 - 1);
+          first = std::clamp(first, lo, hi - m + 1);
+          const double x = static_cast<double>(k) + f;
+          for (long i = first; i < first + m; ++i) {
+            double w = 1.0;
+            for (long j = first; j < first + m; ++j)
+              if (j != i) w *= (x - static_cast<double>(j)) / static_cast<double>(i - j);
+            for (int d = 0; d < 6; ++d) out[d] += w * log.tau[static_cast<size_t>(i)][d];
           }
-          for (double& v : out) v /= wsum;
           break;
         }
       }

@@ -7,12 +7,16 @@
 //                the log rate (fathom's scripted_wrench worlds, a controller's
 //                output held by its actuators);
 //   linear       straight lines between the samples (first-order hold);
-//   bandlimited  Lanczos-windowed sinc interpolation over +-6 samples (weights
-//                normalised to sum 1, the segment's edge sample repeated beyond
-//                its ends, on the sample index: irregular sampling is treated
-//                as uniform within an interval): the band-limited signal that
-//                passes through the samples, right for a continuously varying
-//                measured or commanded force sampled at the log rate.
+//   bandlimited  the 12-point central Lagrange interpolation (degree 11; the
+//                stencil shifts to stay inside a segment, on the sample index:
+//                irregular sampling is treated as uniform within an interval).
+//                It is the maximally flat low-pass fractional-delay filter
+//                (Hermanowicz 1992): for a band-limited force sampled well
+//                above its band, as logs are (content below 0.1 fs), its error
+//                is below 1e-9 of the signal, where a windowed sinc of the same
+//                length leaves 1e-5 to 1e-6 (it is tuned for content up to
+//                Nyquist). Right for a continuously varying measured or
+//                commanded force sampled at the log rate.
 // Holding a continuous force delays it by half a sample on average; on a
 // 50 Hz log of multisine forces that leaves a time-correlated model error of
 // 0.003-0.006 m/s that biases the estimates and, with a white-noise error

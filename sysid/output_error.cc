@@ -280,10 +280,12 @@ OutputErrorResult OutputErrorFit(FitProblem* p, const Theta& start, const Output
   loss.kind = options.loss == "huber" ? RobustLoss::kHuber : options.loss == "cauchy" ? RobustLoss::kCauchy : RobustLoss::kNone;
   loss.scale = options.loss_scale;
   std::vector<ceres::ResidualBlockId> ids;
-  auto build = [&](ceres::Problem* problem, bool robust) {
+  auto build = [&](ceres::Problem* problem, bool robust, const std::vector<size_t>* subset = nullptr) {
     loss.active = robust;
     ids.clear();
-    for (size_t w = 0; w < windows.size(); ++w) {
+    std::vector<size_t> all(windows.size());
+    for (size_t w = 0; w < all.size(); ++w) all[w] = w;
+    for (size_t w : subset ? *subset : all) {
       ceres::CostFunction* cost =
           WindowCost(new WindowResidual{p, &start, windows[w], &loss}, static_cast<int>(th.size()), n_state,
                      static_cast<int>((windows[w].end - windows[w].begin) * p->channels.size()));
@@ -339,9 +341,9 @@ OutputErrorResult OutputErrorFit(FitProblem* p, const Theta& start, const Output
   // Pass 1: least squares with the data's noise estimate, with the first
   // candidate reconstruction.
   ceres::Solver::Summary summary;
-  auto solve = [&](bool robust, int pass, int max_iterations) {
+  auto solve = [&](bool robust, int pass, int max_iterations, const std::vector<size_t>* subset = nullptr) {
     ceres::Problem problem;
-    build(&problem, robust);
+    build(&problem, robust, subset);
     Progress cb(options, pass, result.iterations);
     so.callbacks = {&cb};
     so.max_num_iterations = max_iterations;
@@ -351,25 +353,27 @@ OutputErrorResult OutputErrorFit(FitProblem* p, const Theta& start, const Output
   };
   p->input = candidates[0];
   result.candidate_cost.assign(candidates.size(), NAN);
-  result.candidate_cost[0] = solve(false, 1, options.max_iterations);
+  const double cost0 = solve(false, 1, options.max_iterations);
+  if (candidates.size() == 1) result.candidate_cost[0] = cost0;
   // The reconstruction that explains the data best: from pass 1's estimate,
   // a few iterations with each other candidate (the problem is nearly
   // quadratic there, so this is close to the candidate's own minimum).
   size_t best = 0;
   if (candidates.size() > 1) {
+    // Compared on every third window (at least three), each candidate
+    // from the same start: what differs between them is the same everywhere.
+    std::vector<size_t> subset;
+    for (size_t w = 0; w < windows.size(); w += windows.size() >= 9 ? 3 : 1) subset.push_back(w);
     const std::vector<double> first = buffer;
-    std::vector<std::vector<double>> states(candidates.size());
-    states[0] = buffer;
-    for (size_t c = 1; c < candidates.size(); ++c) {
+    for (size_t c = 0; c < candidates.size(); ++c) {
       buffer = first;
       p->input = candidates[c];
-      result.candidate_cost[c] = solve(false, 1, 3);
-      states[c] = buffer;
+      result.candidate_cost[c] = solve(false, 1, 3, &subset);
       if (result.candidate_cost[c] < result.candidate_cost[best]) best = c;
     }
-    buffer = states[best];
+    buffer = first;
     p->input = candidates[best];
-    if (best != 0) result.candidate_cost[best] = solve(false, 1, options.max_iterations);
+    if (best != 0) solve(false, 1, options.max_iterations);
   }
   result.reconstruction = static_cast<int>(best);
   {

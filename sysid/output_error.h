@@ -15,10 +15,11 @@
 // data (FitProblem::noise, from NoiseSigma), then, after a first solve, the RMS
 // residual of that channel.
 //
-// Input reconstruction: the fit runs pass 1 with each candidate wrench
-// reconstruction (sysid/input_reconstruction.h; the first fully, the others 3
-// iterations from its estimate, where the problem is nearly quadratic) and
-// keeps the one with the lowest cost.
+// Input reconstruction: pass 1 runs with the first candidate wrench
+// reconstruction (sysid/input_reconstruction.h); then every candidate gets 3
+// iterations from that estimate (where the problem is nearly quadratic) on
+// every third window, and the one with the lowest cost there is kept (pass 1
+// continues with it when it is not the first).
 // Error model and covariance: sysid/error_model.h (Ljung-Box per channel; the
 // classic or the window-HAC sandwich covariance, window states marginalised).
 #ifndef FATHOM_SYSID_OUTPUT_ERROR_H_
@@ -57,7 +58,7 @@ struct OutputErrorResult {
   std::vector<Whiteness> whiteness; // per fitted channel (p.channels order)
   std::vector<bool> pinned;         // free entry at one of its bounds (no covariance)
   int reconstruction = 0;           // index of the chosen candidate
-  std::vector<double> candidate_cost;  // pass-1 cost with each candidate
+  std::vector<double> candidate_cost;  // cost with each candidate on the comparison windows
   std::string solver_report;        // Ceres' brief report of the last pass
   bool converged = false;
   bool failed = false;              // Ceres failed or the cost is not finite

@@ -28,6 +28,8 @@
 //     yaw_dot = (sin(roll) q + cos(roll) r) / cos(pitch).
 // Body FRD, SI. Noise: white Gaussian on u v w (sigma_lin), p q r (sigma_ang)
 // and roll pitch yaw (sigma_att), std::mt19937_64 seeded with `seed`.
+// `held`: the force is instead held over each sample interval (what a command
+// updated at the log rate does), so that holding it is the exact reconstruction.
 // Truth: BlueROV2 Heavy-like (models/bluerov2_heavy/bluerov2_heavy.urdf:
 // m 11.5 kg, I diag(0.21, 0.245, 0.245), neutrally buoyant, r_b 0.02 m above
 // the CoG), the coefficients of that URDF.
@@ -71,6 +73,7 @@ struct Options {
   double current[3] = {0, 0, 0};  // NED, m/s (Fossen6 only)
   unsigned seed = 1;              // phases of the forces and the noise
   double force_scale = 1.0;
+  bool held = false;              // the force held over each sample interval (a command at the log rate)
 };
 
 struct Sample {
@@ -206,14 +209,15 @@ inline std::vector<Sample> Generate(const Options& o, const Truth& T = Truth()) 
   const size_t n = static_cast<size_t>(std::floor(o.duration * o.rate + 1e-9)) + 1;
   std::vector<Sample> out(n);
   double x[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0};
+  size_t k = 0;
   auto deriv = [&](double t, const double* s, double* d) {
     double tau[6];
-    F.At(t, tau);
+    F.At(o.held ? k * dt : t, tau);
     if (o.model == Model::kPlanar3) Planar3Derivative(T, s, tau, d);
     else Fossen6Derivative(T, o.current, s, tau, d);
   };
   double t = 0.0;
-  for (size_t k = 0; k < n; ++k) {
+  for (k = 0; k < n; ++k) {
     Sample& smp = out[k];
     smp.t = k * dt;
     F.At(smp.t, smp.tau);
