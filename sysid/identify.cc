@@ -533,43 +533,39 @@ IdentifyResult Identify(const LogData& log, const ModelPrior& prior, const Ident
     }
   }
 
-  // 7. A current the structure cannot explain: regress the fitted part's
-  // residuals (u, v; w with fossen6) on R^T v_c, v_c constant NED.
-  if (res.current == "none") {
-    std::vector<int> ch;
-    for (int c : {0, 1, 2})
-      if (p.modelled[c] && (c < 2 || !planar)) ch.push_back(c);
-    Eigen::Matrix3d AtA = Eigen::Matrix3d::Zero();
-    Eigen::Vector3d Atb = Eigen::Vector3d::Zero();
-    double ss = 0.0, noise_ss = 0.0;
-    size_t m = 0;
-    for (size_t k = 0; k < p.fit_end; ++k) {
-      if (!std::isfinite(res.simulated[k][0]) && !std::isfinite(res.simulated[k][1])) continue;
-      for (int c : ch) {
-        const double e = log.x[k][c] - res.simulated[k][c];  // measured - model: the current's drift
-        if (!std::isfinite(e)) continue;
-        Eigen::Vector3d a(rotations[k][3 * c], rotations[k][3 * c + 1], rotations[k][3 * c + 2]);
-        if (planar) a[2] = 0.0;
-        AtA += a * a.transpose();
-        Atb += a * e;
-        ss += e * e;
-        noise_ss += noise[c] * noise[c];
-        ++m;
+  // 7. A current the structure cannot explain: when still water does not
+  // explain the log, the same identification with a constant current fitted
+  // (same reconstruction); a current is suspected when it removes most of the
+  // model error of u and v.
+  if (res.current == "none" && !res.adequate && !options.no_current_check) {
+    IdentifyOptions with = options;
+    with.current = "fit";
+    with.input_model = ReconstructionName(groups[0].order[groups[0].oe.reconstruction]);
+    with.no_current_check = true;
+    with.oe.progress = nullptr;
+    try {
+      const IdentifyResult alt = Identify(log, prior, with);
+      double before = 0.0, after = 0.0;
+      for (const ChannelFit& f : res.channels)
+        if (f.entry < 3) before += f.model_error * f.model_error;
+      for (const ChannelFit& f : alt.channels)
+        if (f.entry < 3) after += f.model_error * f.model_error;
+      std::array<double, 3> vc{};
+      for (const ParamResult& q : alt.params)
+        if (q.index >= kCurrentN) vc[q.index - kCurrentN] = q.value;
+      const double speed = std::sqrt(vc[0] * vc[0] + vc[1] * vc[1] + vc[2] * vc[2]);
+      if (after < 0.25 * before && speed > 0.01) {
+        res.current_suspected = true;
+        res.current_detected = vc;
+        res.warnings.push_back(
+            "a constant current of (" + Fmt(vc[0], 2) + ", " + Fmt(vc[1], 2) + (planar ? "" : ", " + Fmt(vc[2], 2)) +
+            ") m/s NED" + (log.yaw.size() == n ? "" : " (relative to the initial heading: the log has no yaw)") +
+            " explains the data: with it the model error of u, v falls from " + Fmt(std::sqrt(before), 3) + " to " +
+            Fmt(std::sqrt(after), 3) + " m/s. A steady offset this still-water fit cannot explain: rerun with "
+            "--current fit (or --current N,E if you know it)");
       }
-    }
-    if (planar) AtA(2, 2) = 1.0;
-    const Eigen::Vector3d vc = AtA.ldlt().solve(Atb);
-    const double explained = vc.dot(Atb);
-    // A current explains a real share of a residual well above the noise.
-    if (m > 0 && vc.allFinite() && explained > 0.3 * ss && ss > 4.0 * noise_ss && vc.norm() > 0.01) {
-      res.current_suspected = true;
-      for (int i = 0; i < 3; ++i) res.current_detected[i] = vc[i];
-      res.warnings.push_back("a current of about (" + Fmt(vc[0], 2) + ", " + Fmt(vc[1], 2) +
-                             (planar ? "" : ", " + Fmt(vc[2], 2)) +
-                             ") m/s NED explains " + Fmt(100.0 * explained / ss, 2) +
-                             " % of the residuals of " + (planar ? "u and v" : "u, v and w") +
-                             ": a steady offset this still-water structure cannot explain. Rerun with --current fit "
-                             "(or --current N,E if you know it)");
+    } catch (const std::exception&) {
+      // The check is a hint: a failed refit leaves the verdict as it is.
     }
   }
 

@@ -26,9 +26,9 @@
 //      is "adequate" when, for every channel, the held-out RMSE <= 1.5
 //      sqrt(noise^2 + e^2) (the held-out error is explained by the noise and
 //      the reported model error) and e <= 5 % of the channel's std;
-//   7. current: without --current, a regression of the fitted part's residuals
-//      on the direction of a constant NED current (R^T of the logged attitude)
-//      detects a current the structure cannot explain and names it.
+//   7. current: without --current, an inadequate fit is repeated with a
+//      constant NED current fitted; when that removes most of the model error
+//      of u and v, the current is reported (value and the option to use).
 // A diverged fit (non-finite estimate or simulation, Ceres failure) throws
 // fathom::DivergedError: nothing is written.
 // decoupled fits each DOF on its own (p and q together when they integrate
@@ -61,6 +61,7 @@ struct IdentifyOptions {
   // "" (still water; a current is detected and reported), "fit" (a constant
   // current estimated) or "N,E[,D]" (a known constant current, NED m/s).
   std::string current;
+  bool no_current_check = false;  // skip step 7 (it is itself an identification)
   OutputErrorOptions oe;
 };
 
