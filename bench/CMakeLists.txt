@@ -36,6 +36,7 @@ add_dependencies(bench_render scripted_wrench hydrodynamics restoring)
 # the same log; the log is made by running the fathom binary on a sysid world.
 add_executable(bench_identify bench_identify.cc)
 target_link_libraries(bench_identify PRIVATE fathom_sysid benchmark::benchmark)
+target_include_directories(bench_identify PRIVATE ${CMAKE_SOURCE_DIR}/tests)  # support/foreign_log.h
 target_compile_definitions(bench_identify PRIVATE
   FATHOM_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
   FATHOM_EXE="$<TARGET_FILE:fathom>")

@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "support/foreign_log.h"
 #include "sysid/fit_problem.h"
 #include "sysid/identify.h"
 #include "sysid/log_data.h"
@@ -163,6 +164,60 @@ BENCHMARK(BM_IdentifyCoupled3TrueState)->Unit(benchmark::kSecond)->Iterations(3)
 // Two Ceres threads (--threads 2; not bit-reproducible).
 void BM_IdentifyCoupled3Threads2(benchmark::State& state) { IdentifyBench(state, false, 2); }
 BENCHMARK(BM_IdentifyCoupled3Threads2)->Unit(benchmark::kSecond)->Iterations(3);
+
+// Every structure on a foreign 180 s, 50 Hz log (tests/support/foreign_log.h:
+// an RK4 of the Fossen models that is not fathom's, multisine and chirp forces
+// sampled at 50 Hz, sigma 0.01 m/s): the budget is 5 s each.
+// Arg 0: decoupled (u, v, r, each DOF its own fit) on the planar log;
+// 1: coupled3 on the planar log; 2: fossen6 on the heave log; 3: coupled3 on
+// the clean planar log. x_model_pass: identify time / one model pass (the
+// coupled3 model pass above, measured in the same run).
+void BM_IdentifyForeign(benchmark::State& state) {
+  const int which = static_cast<int>(state.range(0));
+  static std::string dir;
+  if (dir.empty()) {
+    std::string templ = (fs::temp_directory_path() / "bench_identify_foreign_XXXXXX").string();
+    if (!mkdtemp(templ.data())) throw std::runtime_error("mkdtemp failed");
+    dir = templ;
+    std::atexit([] {
+      std::error_code ec;
+      fs::remove_all(dir, ec);
+    });
+  }
+  foreign_log::Options o;
+  o.model = which == 2 ? foreign_log::Model::kFossen6 : foreign_log::Model::kPlanar3;
+  o.excitation = which == 2 ? foreign_log::Excitation::kHeave : foreign_log::Excitation::kPlanar;
+  o.sigma_lin = which == 3 ? 0.0 : 0.01, o.sigma_ang = o.sigma_lin / 2, o.sigma_att = o.sigma_lin / 5;
+  const std::string csv = dir + "/log" + std::to_string(which) + ".csv";
+  foreign_log::WriteCsv(csv, foreign_log::Generate(o));
+  const Structure s = which == 0 ? Structure::kDecoupled : which == 2 ? Structure::kFossen6 : Structure::kCoupled3;
+  Data d;
+  d.prior = LoadModelPrior(kModel, 9.81, 1000.0);
+  const ProblemSpec spec = MakeProblemSpec(s, "", {});
+  std::array<bool, 8> need{};
+  for (int i = 0; i < 6; ++i) need[i] = spec.dofs[i];
+  need[6] = need[7] = spec.integrate_attitude;
+  LogOptions lo;
+  lo.model_urdf = kModel;
+  d.log = LoadLog(csv, lo, need, spec.dofs);
+  IdentifyOptions opt;
+  opt.structure = s;
+  const double pass = ModelPassSeconds();
+  IdentifyResult r;
+  double seconds = 0.0;
+  for (auto _ : state) {
+    const auto t0 = std::chrono::steady_clock::now();
+    r = Identify(d.log, d.prior, opt);
+    seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    benchmark::DoNotOptimize(r.params.data());
+  }
+  state.SetLabel(std::string(StructureName(s)) + (which == 3 ? " clean" : " noisy") + ", " + r.reconstruction);
+  state.counters["oe_iterations"] = r.oe_iterations;
+  state.counters["samples"] = static_cast<double>(d.log.t.size());
+  state.counters["adequate"] = r.adequate ? 1 : 0;
+  state.counters["x_model_pass"] = seconds / static_cast<double>(state.iterations()) / pass;
+}
+BENCHMARK(BM_IdentifyForeign)->Arg(0)->Arg(1)->Arg(2)->Arg(3)->Unit(benchmark::kSecond)->Iterations(2)->MeasureProcessCPUTime();
 
 }  // namespace
 
