@@ -19,7 +19,7 @@ packages=(
   libosmesa6-dev libgl-dev libpng-dev   # headless rendering (software OpenGL)
   libstb-dev fonts-dejavu-core          # overlay text, plots
   libceres-dev                          # fathom identify (system identification)
-  libgsl-dev                            # tests: an independent reference ODE integrator (rk8pd)
+  libgsl-dev                            # sysid: chi-square and t quantiles; tests: a reference ODE integrator (rk8pd)
   pybind11-dev python3-dev python3-numpy python3-pytest   # the Python module `fathom` (docs/python.md)
 )
 
