@@ -131,6 +131,18 @@ void BM_ModelPass(benchmark::State& state) {
 }
 BENCHMARK(BM_ModelPass)->Unit(benchmark::kMillisecond);
 
+// Identifies d once per benchmark iteration; returns the seconds summed.
+double TimeIdentify(benchmark::State& state, const Data& d, const IdentifyOptions& opt, IdentifyResult* r) {
+  double seconds = 0.0;
+  for (auto _ : state) {
+    const auto t0 = std::chrono::steady_clock::now();
+    *r = Identify(d.log, d.prior, opt);
+    seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    benchmark::DoNotOptimize(r->params.data());
+  }
+  return seconds;
+}
+
 void IdentifyBench(benchmark::State& state, bool true_state, int threads) {
   const Data& d = Load(true_state);
   IdentifyOptions opt;
@@ -138,13 +150,7 @@ void IdentifyBench(benchmark::State& state, bool true_state, int threads) {
   opt.oe.threads = threads;
   const double pass = ModelPassSeconds();
   IdentifyResult r;
-  double seconds = 0.0;
-  for (auto _ : state) {
-    const auto t0 = std::chrono::steady_clock::now();
-    r = Identify(d.log, d.prior, opt);
-    seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    benchmark::DoNotOptimize(r.params.data());
-  }
+  const double seconds = TimeIdentify(state, d, opt, &r);
   state.counters["oe_iterations"] = r.oe_iterations;
   state.counters["ee_iterations"] = r.ee_iterations;
   state.counters["windows"] = r.windows;
@@ -204,13 +210,7 @@ void BM_IdentifyForeign(benchmark::State& state) {
   opt.structure = s;
   const double pass = ModelPassSeconds();
   IdentifyResult r;
-  double seconds = 0.0;
-  for (auto _ : state) {
-    const auto t0 = std::chrono::steady_clock::now();
-    r = Identify(d.log, d.prior, opt);
-    seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    benchmark::DoNotOptimize(r.params.data());
-  }
+  const double seconds = TimeIdentify(state, d, opt, &r);
   state.SetLabel(std::string(StructureName(s)) + (which == 3 ? " clean" : " noisy") + ", " + r.reconstruction);
   state.counters["oe_iterations"] = r.oe_iterations;
   state.counters["samples"] = static_cast<double>(d.log.t.size());
