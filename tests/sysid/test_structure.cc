@@ -564,11 +564,13 @@ void ExpectJetMatchesFiniteDifferences(Structure s, const RigidBody& rb) {
       for (int r = 0; r < 12; ++r) {
         const double ad = fj[r].v[c];
         nonzero += ad != 0.0;
-        // Coupled3 holds w = p = q = 0, where d(w|w|)/dw = 0 but a central
-        // difference of w|w| is |h| (no second derivative at 0): take that out.
-        const double quad_at_zero =
-            s == Structure::kCoupled3 && r >= 2 && r <= 4 && c == kNumTheta + r ? th[HydroIndex(2, r)] * h : 0.0;
-        EXPECT_NEAR(ad, fd[r] - quad_at_zero, 1e-6 * std::max(std::abs(ad), 1e-2))
+        // Coupled3 computes only the planar rows u, v, r: the w, p, q rows
+        // of its rhs are 0, and so are their derivatives.
+        if (s == Structure::kCoupled3 && r >= 2 && r <= 4) {
+          EXPECT_EQ(f[r], 0.0);
+          EXPECT_EQ(ad, 0.0);
+        }
+        EXPECT_NEAR(ad, fd[r], 1e-6 * std::max(std::abs(ad), 1e-2))
             << StructureName(s) << " trial " << trial << " d row " << r << " / d z" << c;
       }
     }
