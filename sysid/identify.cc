@@ -505,9 +505,10 @@ IdentifyResult Identify(const LogData& log, const ModelPrior& prior, const Ident
       f.rmse_fit = std::sqrt(ss_fit[c] / static_cast<double>(p.fit_end));
       f.nrmse_fit = mf.std > 0 ? f.rmse_fit / mf.std : 0.0;
       f.model_error = std::sqrt(std::max(0.0, f.rmse_fit * f.rmse_fit - f.noise * f.noise));
-      double rmse = f.rmse_fit;
+      double rmse = f.rmse_fit, sd = mf.std;
       if (p.fit_end < n) {
         const Moments mh = ChannelMoments(log, c, p.fit_end, n);
+        sd = mh.std;
         f.rmse_holdout = std::sqrt(ss_hold[c] / static_cast<double>(n - p.fit_end));
         f.nrmse_holdout = mh.std > 0 ? f.rmse_holdout / mh.std : 0.0;
         rmse = f.rmse_holdout;
@@ -517,7 +518,9 @@ IdentifyResult Identify(const LogData& log, const ModelPrior& prior, const Ident
                                  "): its NRMSE says little; end the log with excitation or choose --holdout");
       }
       const double explained = 1.5 * std::sqrt(f.noise * f.noise + f.model_error * f.model_error) + 1e-12;
-      const bool held_ok = rmse <= explained;
+      // Or negligible: below 0.5 % of the held-out signal (a noise-free log
+      // whose remaining error is numerical).
+      const bool held_ok = rmse <= explained || rmse <= 0.005 * sd;
       const bool small_error = f.model_error <= 0.05 * mf.std;
       f.adequate = held_ok && small_error;
       if (!f.adequate) {
