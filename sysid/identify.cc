@@ -540,7 +540,8 @@ IdentifyResult Identify(const LogData& log, const ModelPrior& prior, const Ident
   // explain the log, the same identification with a constant current fitted
   // (same reconstruction); a current is suspected when it removes most of the
   // model error of u and v.
-  if (res.current == "none" && !res.adequate && !options.no_current_check) {
+  if (res.current == "none" && !res.adequate && !options.no_current_check &&
+      p.spec.structure != Structure::kDecoupled) {  // decoupled: the coupling is the likelier cause
     IdentifyOptions with = options;
     with.current = "fit";
     with.input_model = ReconstructionName(groups[0].order[groups[0].oe.reconstruction]);

@@ -331,9 +331,9 @@ OutputErrorResult OutputErrorFit(FitProblem* p, const Theta& start, const Output
   ceres::Solver::Options so;
   so.linear_solver_type = ceres::DENSE_SCHUR;
   so.max_num_iterations = options.max_iterations;
-  so.function_tolerance = 1e-10;
+  so.function_tolerance = 1e-8;  // |d cost| / cost: a step of 0.015 standard errors with 2e4 residuals
   so.gradient_tolerance = 1e-12;
-  so.parameter_tolerance = 1e-10;
+  so.parameter_tolerance = 1e-9;
   so.num_threads = options.threads;
   so.logging_type = ceres::SILENT;
   so.update_state_every_iteration = false;

@@ -39,7 +39,7 @@ struct OutputErrorOptions {
   double window = 5.0;          // s
   std::string loss = "huber";   // huber, cauchy or none
   double loss_scale = 3.0;      // in units of sigma
-  int max_iterations = 100;
+  int max_iterations = 50;
   int threads = 1;              // > 1 is faster but not bit-reproducible
   std::function<void(const std::string&)> progress;  // called once per iteration, may be empty
 };
