@@ -518,9 +518,9 @@ IdentifyResult Identify(const LogData& log, const ModelPrior& prior, const Ident
                                  "): its NRMSE says little; end the log with excitation or choose --holdout");
       }
       const double explained = 1.5 * std::sqrt(f.noise * f.noise + f.model_error * f.model_error) + 1e-12;
-      // Or negligible: below 0.5 % of the held-out signal (a noise-free log
+      // Or negligible: below 1 % of the held-out signal (a noise-free log
       // whose remaining error is numerical).
-      const bool held_ok = rmse <= explained || rmse <= 0.005 * sd;
+      const bool held_ok = rmse <= explained || rmse <= 0.01 * sd;
       const bool small_error = f.model_error <= 0.05 * mf.std;
       f.adequate = held_ok && small_error;
       if (!f.adequate) {

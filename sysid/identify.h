@@ -25,7 +25,7 @@
 //      Model error per channel e = sqrt(max(0, RMSE_fit^2 - noise^2)). The fit
 //      is "adequate" when, for every channel, the held-out RMSE <= 1.5
 //      sqrt(noise^2 + e^2) (the held-out error is explained by the noise and
-//      the reported model error) or below 0.5 % of the held-out std
+//      the reported model error) or below 1 % of the held-out std
 //      (negligible), and e <= 5 % of the channel's std;
 //   7. current: without --current, an inadequate fit is repeated with a
 //      constant NED current fitted; when that removes most of the model error

@@ -163,7 +163,7 @@ void WriteReportMarkdown(const std::string& path, const IdentifyResult& r, const
   }
   md << "\n## Fit per channel\n\nWindow simulations from the logged state at each window start; "
         "NRMSE = RMSE / std(measured); model error = sqrt(RMSE fitted^2 - noise^2). Adequate: held-out RMSE <= "
-        "1.5 sqrt(noise^2 + model error^2) (or below 0.5 % of the held-out std) and model error <= 5 % of the std. Ljung-Box over 20 lags.\n\n"
+        "1.5 sqrt(noise^2 + model error^2) (or below 1 % of the held-out std) and model error <= 5 % of the std. Ljung-Box over 20 lags.\n\n"
         "| channel | NRMSE held out | NRMSE fitted | RMSE held out | noise sigma | model error | Ljung-Box p | "
         "lag-1 autocorrelation | adequate |\n|---|---|---|---|---|---|---|---|---|\n";
   for (const ChannelFit& f : r.channels)
