@@ -36,6 +36,7 @@ add_dependencies(bench_render scripted_wrench hydrodynamics restoring)
 # the same log; the log is made by running the fathom binary on a sysid world.
 add_executable(bench_identify bench_identify.cc)
 target_link_libraries(bench_identify PRIVATE fathom_sysid benchmark::benchmark)
+target_include_directories(bench_identify PRIVATE ${CMAKE_SOURCE_DIR}/tests)  # support/foreign_log.h
 target_compile_definitions(bench_identify PRIVATE
   FATHOM_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
   FATHOM_EXE="$<TARGET_FILE:fathom>")
@@ -50,3 +51,12 @@ target_compile_definitions(bench_metrics_memory PRIVATE
   FATHOM_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
   FATHOM_PLUGIN_DIR="${FATHOM_PLUGIN_OUTPUT_DIR}")
 add_dependencies(bench_metrics_memory references metrics)
+# Foreign logs (tests/support/foreign_log.h: an RK4 of the Fossen models that is
+# not fathom's) for `fathom identify`, and the per-structure timing and
+# interval-coverage study on them (docs/sysid.md).
+add_executable(make_foreign_log make_foreign_log.cc)
+target_include_directories(make_foreign_log PRIVATE ${CMAKE_SOURCE_DIR}/tests)
+add_executable(identify_coverage identify_coverage.cc)
+target_include_directories(identify_coverage PRIVATE ${CMAKE_SOURCE_DIR}/tests)
+target_link_libraries(identify_coverage PRIVATE fathom_sysid)
+target_compile_definitions(identify_coverage PRIVATE FATHOM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
