@@ -21,7 +21,7 @@ namespace {
 void BM_VectorEnv(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));
   const int threads = static_cast<int>(state.range(1));
-  fathom::Overrides o;
+  fathom::Overrides o{{"physics.duration", "100000"}};  // no env reaches the world's end during a measurement
   if (const char* step = std::getenv("FATHOM_BENCH_STEP")) o.push_back({"physics.step", step});
   fathom::VectorEnvCore env(std::string(FATHOM_SOURCE_DIR) + "/worlds/python/rov_thrusters.world", o, n, "",
                             "thrust", {true, true, true, true, true, true}, 10.0, threads, false);
