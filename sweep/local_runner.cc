@@ -232,7 +232,13 @@ RunReport RunLocally(const std::string& dir, const Plan& plan, const RunOptions&
     const Running r = running.at(pid);
     running.erase(pid);
     const double wall = std::chrono::duration<double>(Clock::now() - r.start).count();
-    if (g_stop && WIFSIGNALED(wstatus)) {  // stopped with the sweep: not a result
+    // Stopped with the sweep, not a result: killed by the signal, or a run
+    // that caught it and ended as "interrupted" (exit 128 + SIGINT or SIGTERM,
+    // fathom run's own handling).
+    const bool interrupted = WIFSIGNALED(wstatus) ||
+                             (WIFEXITED(wstatus) && (WEXITSTATUS(wstatus) == 128 + SIGINT ||
+                                                     WEXITSTATUS(wstatus) == 128 + SIGTERM));
+    if (g_stop && interrupted) {
       RemoveOurs(PartialDir(dir, r.id));
       fs::remove(StatusLogPath(dir, r.id), ec);
       ++rep.left;

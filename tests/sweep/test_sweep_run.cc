@@ -246,7 +246,9 @@ TEST(SweepRun, OnlyAndErrors) {
   std::ofstream(d + "/other/keep.txt") << "mine";
   r = Fathom("sweep plan " + d + "/tiny.sweep --out " + d + "/other --force");
   EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.err.find("holds no plan.json: refusing to replace it even with --force"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("--force: refusing to replace " + d + "/other: fathom did not make it"), std::string::npos)
+      << r.err;
+  EXPECT_EQ(ReadFile(d + "/other/keep.txt"), "mine");
   EXPECT_EQ(ReadFile(d + "/other/keep.txt"), "mine");
   fs::remove_all(d);
 }
