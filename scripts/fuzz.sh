@@ -14,7 +14,7 @@ src=$(pwd)
 seconds=${1:-60}
 shift || true
 targets=("$@")
-[ ${#targets[@]} -gt 0 ] || targets=(fuzz_world fuzz_urdf fuzz_identify_csv fuzz_plugin_params)
+[ ${#targets[@]} -gt 0 ] || targets=(fuzz_world fuzz_urdf fuzz_identify_csv fuzz_plugin_params fuzz_sweep)
 build=${FATHOM_FUZZ_BUILD:-build-fuzz}
 jobs=$(nproc 2>/dev/null || echo 2)
 
@@ -34,9 +34,10 @@ fi
 # --- Seed corpora, from the repository's files.
 seeds="$build/seeds"
 rm -rf "$seeds"
-mkdir -p "$seeds"/{fuzz_world,fuzz_urdf,fuzz_identify_csv,fuzz_plugin_params}
+mkdir -p "$seeds"/{fuzz_world,fuzz_urdf,fuzz_identify_csv,fuzz_plugin_params,fuzz_sweep}
 find worlds tests/data -name '*.world' -exec cp --backup=numbered -t "$seeds/fuzz_world" {} +
 find models tests/data -name '*.urdf' -exec cp --backup=numbered -t "$seeds/fuzz_urdf" {} +
+find worlds tests/data docs -name '*.sweep' -exec cp --backup=numbered -t "$seeds/fuzz_sweep" {} +
 /usr/bin/python3 - "$seeds" <<'EOF'
 import glob, math, os, re, sys
 seeds = sys.argv[1]
@@ -80,7 +81,8 @@ summary="$build/fuzz-summary.txt"
 : >"$summary"
 export ASAN_OPTIONS=${ASAN_OPTIONS:-abort_on_error=1:detect_leaks=1}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
-[ -f fuzz/lsan.supp ] && export LSAN_OPTIONS=${LSAN_OPTIONS:-suppressions=$src/fuzz/lsan.supp:print_suppressions=0}
+# The same third-party suppressions as the sanitizer build of the test suite.
+export LSAN_OPTIONS=${LSAN_OPTIONS:-suppressions=$src/.ci/lsan.supp:print_suppressions=0}
 failed=0
 for t in "${targets[@]}"; do
   corpus="$build/corpus/$t"

@@ -142,6 +142,10 @@ std::shared_ptr<const Model> Model::Compile(const WorldSpec& spec, PluginLoader*
               throw InputError(w.path, ps.line, label + ": unknown DOF '" + d + "' in dofs" + DidYouMean(d, kDofWords));
           }
           for (int k = first; k <= last; ++k) {
+            if (owner[k] == static_cast<int>(v.plugins.size()))  // this plugin: "u u", or "all" and "u"
+              throw InputError(w.path, ps.line,
+                               label + ": dofs names DOF " + marine::kWrenchNames[k] + " (" +
+                                   marine::kStateNames[6 + k] + ") twice (\"all\" includes every DOF)");
             if (owner[k] >= 0) {
               const PluginModel& other = v.plugins[static_cast<size_t>(owner[k])];
               throw InputError(w.path, ps.line,

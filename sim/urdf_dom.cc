@@ -3,6 +3,7 @@
 #include <console_bridge/console.h>
 #include <urdf_parser/urdf_parser.h>
 
+#include <map>
 #include <mutex>
 #include <vector>
 
@@ -94,6 +95,53 @@ const char* const kRule = "; fathom needs every <collision>, <visual> and <inert
                                    (why.empty() ? std::string() : " (urdfdom: " + why + ")") + kRule);
 }
 
+// urdfdom links the tree with shared_ptrs both ways (link <-> joint); a file
+// whose joints close a loop is refused, but the half-built loop stays behind
+// (a leak per parse, found by fuzz_urdf), and the message has no line. So the
+// joints are checked first, from the file's own elements: a joint whose
+// child is its parent, a link that is the child of two joints, and a loop of
+// joints are errors at the joint's line. Joints without both links named are
+// left to urdfdom, which reports them.
+void CheckJointTree(const tinyxml2::XMLDocument& doc, const std::string& path) {
+  struct Edge {
+    std::string parent, joint;
+    int line = 0;
+  };
+  std::map<std::string, Edge> parent_of;  // child link -> its joint
+  const auto link_of = [](const tinyxml2::XMLElement* j, const char* which) -> const char* {
+    const tinyxml2::XMLElement* e = j->FirstChildElement(which);
+    return e ? e->Attribute("link") : nullptr;
+  };
+  for (const tinyxml2::XMLElement* j = doc.RootElement()->FirstChildElement("joint"); j;
+       j = j->NextSiblingElement("joint")) {
+    const char* parent = link_of(j, "parent");
+    const char* child = link_of(j, "child");
+    if (!parent || !child) continue;
+    const std::string name = j->Attribute("name") ? j->Attribute("name") : "";
+    if (std::string(parent) == child)
+      throw InputError(path, j->GetLineNum(), "joint '" + name + "': its parent and child are the same link '" +
+                                                  child + "'; the joints of a URDF form a tree");
+    const auto it = parent_of.find(child);
+    if (it != parent_of.end())
+      throw InputError(path, j->GetLineNum(), "joint '" + name + "': link '" + child +
+                                                  "' is already the child of joint '" + it->second.joint + "' (line " +
+                                                  std::to_string(it->second.line) + "); a link has one parent joint");
+    parent_of[child] = {parent, name, j->GetLineNum()};
+  }
+  // Each link has one parent now: a loop is a walk up that comes back.
+  for (const auto& [child, edge] : parent_of) {
+    std::string at = edge.parent;
+    for (size_t steps = 0; steps <= parent_of.size(); ++steps) {
+      if (at == child)
+        throw InputError(path, edge.line, "joint '" + edge.joint + "': the joints form a loop through link '" + child +
+                                              "'; the joints of a URDF form a tree");
+      const auto up = parent_of.find(at);
+      if (up == parent_of.end()) break;
+      at = up->second.parent;
+    }
+  }
+}
+
 }  // namespace
 
 urdf::ModelInterfaceSharedPtr ParseUrdf(const std::string& xml, const tinyxml2::XMLDocument& doc,
@@ -106,6 +154,7 @@ urdf::ModelInterfaceSharedPtr ParseUrdf(const std::string& xml, const tinyxml2::
   } restore;
   console_bridge::setLogLevel(console_bridge::CONSOLE_BRIDGE_LOG_ERROR);
 
+  CheckJointTree(doc, path);
   const urdf::ModelInterfaceSharedPtr model = urdf::parseURDF(xml);
   const std::vector<std::string> errors = capture.errors;
   // A dropped element: urdfdom 3 says so and goes on (a <visual> it cannot

@@ -8,7 +8,9 @@
 // any error it reports is an error of the file, with the line of the element
 // (found by reading each of the link's elements alone with urdfdom) and
 // urdfdom's reason; then it compares what urdfdom kept with the elements the
-// file has, in case an element is ever dropped without a message.
+// file has, in case an element is ever dropped without a message. Before
+// urdfdom runs, the joints are checked to form a tree (urdfdom refuses a loop
+// without a line, and leaks it).
 #ifndef FATHOM_SIM_URDF_DOM_H_
 #define FATHOM_SIM_URDF_DOM_H_
 

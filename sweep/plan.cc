@@ -127,6 +127,25 @@ const Plan::Row& Plan::Find(const std::string& id) const {
                                                                                             rows.back().id) + ")");
 }
 
+size_t PlannedRuns(const SweepSpec& s, int* line) {
+  const size_t cap = kMaxPlanRuns + 1;
+  size_t runs = static_cast<size_t>(s.replicates);
+  if (line) *line = s.design_line;
+  if (s.design != SweepSpec::Design::kGrid) {
+    const size_t samples = std::max<size_t>(static_cast<size_t>(s.samples), 1);
+    return runs <= cap / samples ? runs * samples : cap;
+  }
+  for (const Parameter& p : s.parameters) {
+    const size_t values = p.kind == Parameter::Kind::kValues ? p.values.size() : static_cast<size_t>(p.count);
+    runs = values == 0 || runs <= cap / values ? runs * values : cap;
+    if (runs >= cap) {
+      if (line && *line == 0) *line = p.line;
+      return cap;
+    }
+  }
+  return runs;
+}
+
 Plan MakePlan(const SweepSpec& s, uint64_t world_seed) {
   Plan plan;
   plan.name = s.name;
@@ -148,6 +167,13 @@ Plan MakePlan(const SweepSpec& s, uint64_t world_seed) {
       const bool direct = t.path == s.parameters[j].name && !t.scaled;
       plan.overrides.push_back({t.path, direct ? static_cast<int>(j) : column_of(t.path)});
     }
+  // The plan's size, bounded before anything is built (a fuzzed sweep asked
+  // for 10^7 grid points times 10^6 replicates).
+  int line = 0;
+  if (PlannedRuns(s, &line) > kMaxPlanRuns)
+    throw InputError(s.file, line,
+                     "the sweep has more than 10^6 runs (design points times replicates): split it into several "
+                     "sweeps, each planned into its own folder");
   const std::vector<Point> points = DesignPoints(s);
   const size_t n = points.size() * static_cast<size_t>(s.replicates);
   size_t i = 0;

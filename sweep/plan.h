@@ -49,7 +49,15 @@ struct Plan {
   const Row& Find(const std::string& id) const;
 };
 
+// The most runs a plan holds; a bigger sweep is refused by MakePlan.
+constexpr size_t kMaxPlanRuns = 1000000;
+// How many runs `spec` plans (design points times replicates), computed
+// without building them; saturates at kMaxPlanRuns + 1. `line`, if given, is
+// set to the sweep file's line to blame when it is over the limit.
+size_t PlannedRuns(const SweepSpec& spec, int* line = nullptr);
+
 // The plan of `spec`; `world_seed` is the seed of runs without <replicates>.
+// Throws InputError for more than kMaxPlanRuns runs.
 Plan MakePlan(const SweepSpec& spec, uint64_t world_seed);
 
 // Loads the world and checks the plan against it before anything runs: every

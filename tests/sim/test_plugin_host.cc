@@ -110,6 +110,22 @@ TEST(PluginHost, TwoOwnersOfOneDofIsALoadError) {
   EXPECT_NE(msg.find("(line 5)"), std::string::npos) << msg;
 }
 
+// A fuzz finding (fuzz_world, fuzz_plugin_params): one controller naming a
+// DOF twice read the owner table as if another plugin owned it, indexing the
+// vehicle's plugin list one past its end (a crash, or a use after free). It is
+// a load error naming the DOF, for the first plugin and after others alike.
+TEST(PluginHost, ADofNamedTwiceByOneControllerIsALoadError) {
+  for (const std::string dofs : {"u u", "all yaw", "z roll z"}) {
+    for (const std::string before : {std::string(), std::string("<plugin file=\"state_sensor\"/>\n")}) {
+      const std::string msg = Catch([&] {
+        BuildWorld(World(before + "<plugin file=\"scripted_wrench\" dofs=\"" + dofs + "\"/>"));
+      });
+      EXPECT_NE(msg.find("twice"), std::string::npos) << dofs << ": " << msg;
+      EXPECT_NE(msg.find(before.empty() ? "world.world:5:" : "world.world:6:"), std::string::npos) << msg;
+    }
+  }
+}
+
 // A controller whose output is nonzero on a DOF it does not own (dofs="z"
 // but it computes surge and yaw) is warned about once, naming the world file
 // and line, the plugin, the DOFs and values, and the dofs="..." that fixes it;

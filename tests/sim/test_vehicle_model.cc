@@ -436,6 +436,33 @@ TEST(VehicleModel, InvalidUrdfIsAnError) {
   EXPECT_CONTAINS(msg, urdf + ": not a valid URDF model");
 }
 
+// Joints that do not form a tree are errors at the joint's line, found by
+// fathom before urdfdom, which refuses a loop without a line and leaks the
+// half-built loop (fuzz_urdf): its child is its parent, a link with two
+// parent joints, and a loop through three links.
+TEST(VehicleModel, JointsThatAreNoTreeAreErrorsAtTheJointsLine) {
+  const std::string dir = testing::TempDir();
+  const std::string head = std::string("<robot name=\"r\">\n  <link name=\"base_link\">") + kBaseInertial +
+                           "</link>\n  <link name=\"a\"/>\n  <link name=\"b\"/>\n";
+  const auto joint = [](const std::string& name, const std::string& parent, const std::string& child) {
+    return "  <joint name=\"" + name + "\" type=\"fixed\"><parent link=\"" + parent + "\"/><child link=\"" + child +
+           "\"/></joint>\n";
+  };
+  const std::string self = Write(dir, "self.urdf", head + joint("j", "base_link", "base_link") + "</robot>\n");
+  EXPECT_CONTAINS(ErrorOf([&] { LoadVehicleModel(self); }),
+                  self + ":7: joint 'j': its parent and child are the same link 'base_link'");
+  const std::string two =
+      Write(dir, "two.urdf", head + joint("j1", "base_link", "a") + joint("j2", "b", "a") + "</robot>\n");
+  EXPECT_CONTAINS(ErrorOf([&] { LoadVehicleModel(two); }),
+                  two + ":8: joint 'j2': link 'a' is already the child of joint 'j1' (line 7)");
+  const std::string loop = Write(dir, "loop.urdf",
+                                 head + joint("j1", "base_link", "a") + joint("j2", "a", "b") +
+                                     joint("j3", "b", "base_link") + "</robot>\n");
+  const std::string msg = ErrorOf([&] { LoadVehicleModel(loop); });
+  EXPECT_CONTAINS(msg, loop + ":");
+  EXPECT_CONTAINS(msg, "the joints form a loop through link");
+}
+
 TEST(VehicleModel, NoMassIsAnError) {
   const std::string dir = testing::TempDir();
   const std::string urdf = Write(dir, "massless.urdf", R"(<robot name="r">

@@ -25,6 +25,30 @@ SweepSpec Spec(const std::string& body) {
   return LoadSweepString("<sweep name=\"s\" world=\"" + kWorld + "\">\n" + body + "</sweep>\n", "/tmp/s.sweep");
 }
 
+// A plan is bounded before it is built: 10^6 runs at most (a fuzzed sweep of
+// 10^7 grid points times 10^6 replicates used to exhaust memory). The limit
+// itself is accepted, one more is refused with the file and line.
+TEST(SweepPlan, MoreThanAMillionRunsIsRefusedBeforeAnythingIsBuilt) {
+  const std::string grid = InputErrorOf([&] {
+    MakePlan(Spec("<parameter path=\"water.density\" linear=\"1000 1030\" count=\"1000000\"/>\n"
+                  "<parameter path=\"log.rate\" linear=\"1 20\" count=\"1000000\"/>\n"
+                  "<replicates count=\"1000000\"/>\n"),
+             1);
+  });
+  EXPECT_NE(grid.find("/tmp/s.sweep:2: the sweep has more than 10^6 runs"), std::string::npos) << grid;
+  const std::string random = InputErrorOf([&] {
+    MakePlan(Spec("<design type=\"random\" samples=\"1001\" seed=\"1\"/>\n"
+                  "<parameter path=\"water.density\" uniform=\"1000 1030\"/>\n<replicates count=\"1000\"/>\n"),
+             1);
+  });
+  EXPECT_NE(random.find("/tmp/s.sweep:2: the sweep has more than 10^6 runs"), std::string::npos) << random;
+  EXPECT_EQ(MakePlan(Spec("<parameter path=\"water.density\" linear=\"1000 1030\" count=\"1000\"/>\n"
+                          "<replicates count=\"1000\"/>\n"),
+                     1)
+                .rows.size(),
+            1000000u);
+}
+
 TEST(SweepPlan, GridOrderIdsAndSeeds) {
   const SweepSpec s = Spec(
       "<parameter path=\"water.density\" values=\"1000 1025\"/>\n"

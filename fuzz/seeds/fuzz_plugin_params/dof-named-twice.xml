@@ -1,0 +1,1 @@
+<plugin name="a" file="scripted_wrench" dofs="u u"/>
