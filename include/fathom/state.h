@@ -83,8 +83,12 @@ class StateWriter {
 
  private:
   void Bytes(const void* p, size_t n) {
-    const auto* b = static_cast<const unsigned char*>(p);
-    out_->insert(out_->end(), b, b + n);
+    // resize + memcpy rather than insert(end, p, p + n): the same bytes, and
+    // GCC 12 sees no -Wstringop-overflow false positive in it once inlined.
+    if (n == 0) return;
+    const size_t at = out_->size();
+    out_->resize(at + n);
+    std::memcpy(out_->data() + at, p, n);
   }
   void Count(size_t n) {
     const uint64_t c = n;
