@@ -43,6 +43,8 @@
 //   switch_hysteresis   0.5 m   section switching band (section_switcher.h)
 //   approach_tolerance  0.1 m   end of the initial approach (mission_metrics.h)
 //   path_spacing        0.2 m   spacing of the "path_xy" polyline for the renderer
+// Bounds: the path starts within 1000 km of the origin and is at most 1000 km
+// long; path_spacing gives the polyline at most 10^6 points.
 //
 // Repeated elements inside <path> reach the plugin with the same key; an
 // element ends where the next one starts on another line or repeats an
@@ -53,6 +55,7 @@
 #include <fathom/plugin.hpp>
 
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <set>
 #include <string>
@@ -64,6 +67,11 @@
 #include "section_switcher.h"
 
 namespace fathom::path {
+
+// A path starts within this distance of the origin and is at most this long (m).
+constexpr double kMaxPathExtent = 1e6;
+// The most points of the "path_xy" polyline (path length / path_spacing).
+constexpr double kMaxPathPoints = 1e6;
 
 struct Mission {
   Path path;
@@ -154,6 +162,12 @@ inline std::vector<Element> PathElements(const Params& params) {
   }
   flush();
   return out;
+}
+
+inline std::string Meters(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", v);
+  return buf;
 }
 
 inline Vec2 Point(const Element& el, const std::string& key, const Vec2& def, bool required = false) {
@@ -267,6 +281,16 @@ inline Mission ReadMission(const Params& params) {
     } catch (const std::invalid_argument& e) {
       throw ParamError("path." + el.name, el.line, "<" + el.name + ">: " + e.what());
     }
+    // Bounded: the path starts within kMaxPathExtent of the origin and is at
+    // most that long, so every point of it is finite and the polyline below
+    // has a countable number of points (a fuzzed circle of radius 1e78 m
+    // overflowed its point count).
+    const Vec2 start = m.path.section(0).start();
+    if (!(m.path.length() <= kMaxPathExtent) || !(start.norm() <= kMaxPathExtent))
+      throw ParamError("path." + el.name, el.line,
+                       "<" + el.name + ">: the path must start within 1000 km of the origin and be at most 1000 km "
+                       "long (here it starts " + detail::Meters(start.norm()) + " m away and is " +
+                       detail::Meters(m.path.length()) + " m long)");
   }
   if (params.Has("path.depth")) m.depth = params.Double("path.depth", 0.0);
 
@@ -294,6 +318,9 @@ inline Mission ReadMission(const Params& params) {
   params.Check(m.approach_tolerance > 0, "approach_tolerance", "a distance > 0 m");
   m.spacing = params.Double("path_spacing", 0.2);
   params.Check(m.spacing > 0, "path_spacing", "a spacing > 0 m");
+  params.Check(m.path.length() / m.spacing <= kMaxPathPoints, "path_spacing",
+               "a spacing that gives at most 10^6 points of the path_xy polyline (the path is " +
+                   detail::Meters(m.path.length()) + " m long)");
   return m;
 }
 

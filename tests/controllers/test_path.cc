@@ -569,5 +569,37 @@ TEST(MissionConfig, ErrorsNameTheKeyAndLine) {
   EXPECT_NE(ErrorOf(odd, &key).find("x y pairs"), std::string::npos);
 }
 
+// A fuzz finding (fuzz_plugin_params): a circle of radius 6.7e77 m made a path
+// whose polyline point count overflowed an int. A path is bounded (1000 km
+// from the origin and long) and so is its polyline (10^6 points), at the
+// element's line; the bounds themselves are accepted.
+TEST(MissionConfig, PathsAndTheirPolylineAreBounded) {
+  std::string key;
+  int line = 0;
+  const auto circle = [](const std::string& center, const std::string& radius, const std::string& spacing) {
+    RawParams r;
+    r.Add("path.circle.center", center, 3);
+    r.Add("path.circle.radius", radius, 3);
+    r.Add("speed.u", "0.4", 4);
+    if (!spacing.empty()) r.Add("path_spacing", spacing, 2);
+    return r;
+  };
+  const std::string huge = ErrorOf(circle("1 0", "666666666666666666666666666666666666666666666666666666666666666666666666666666", ""), &key, &line);
+  EXPECT_NE(huge.find("at most 1000 km long"), std::string::npos) << huge;
+  EXPECT_EQ(key, "path.circle");
+  EXPECT_EQ(line, 3);
+  const std::string far = ErrorOf(circle("1e7 0", "5", ""), &key, &line);
+  EXPECT_NE(far.find("within 1000 km of the origin"), std::string::npos) << far;
+  // 2 pi r = 1e6 m exactly is allowed; at the default 0.2 m spacing it is 5e6 points.
+  const std::string r_max = "159154.94309189533";  // 1e6 / (2 pi), rounded down
+  const std::string points = ErrorOf(circle("0 0", r_max, "0.2"), &key, &line);
+  EXPECT_NE(points.find("at most 10^6 points"), std::string::npos) << points;
+  EXPECT_EQ(key, "path_spacing");
+  EXPECT_EQ(line, 2);
+  EXPECT_EQ(ErrorOf(circle("0 0", r_max, "1")), "");
+  EXPECT_EQ(ErrorOf(circle("0 0", "5", "1e-4")), "");  // 31.4 m / 1e-4 m = 3.1e5 points
+  EXPECT_NE(ErrorOf(circle("0 0", "5", "1e-5")).find("at most 10^6 points"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace fathom::path
