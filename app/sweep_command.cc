@@ -38,9 +38,9 @@ const char* kSweepUsage =
     "usage: fathom sweep COMMAND ...   (docs/sweeps.md)\n\n"
     "  plan SWEEP [--out DIR] [--force]   check the sweep file against its world, write DIR/plan.csv\n"
     "                                     (default DIR: sweeps/<sweep name>)\n"
-    "  run DIR [-j N] [--only IDS] [--quiet]\n"
+    "  run DIR [-j N] [--only IDS] [--quiet] [--plugin-timeout S]\n"
     "                                     run the plan here, N at a time (default: the number of CPUs);\n"
-    "                                     resumable: finished runs are skipped\n"
+    "                                     resumable: finished runs are skipped; S: each run's --plugin-timeout\n"
     "  collect DIR                        write DIR/results.csv, DIR/summary.md and DIR/plots/*.png\n"
     "  slurm DIR [--partition P] [--time T] [--max-parallel K] [--chunk C] [--cpus-per-task N] [--submit]\n"
     "                                     write DIR/slurm/sweep.sbatch (a job array); --submit runs sbatch\n"
@@ -70,15 +70,21 @@ std::string OneDir(const ParsedArgs& a, const std::string& sub, const std::strin
   return a.positionals[0];
 }
 
-// `fathom run ARGS` in a sweep's child process, with main()'s error reporting.
-int RunInChild(const std::vector<std::string>& args) {
+// `fathom run ARGS` in a sweep's worker process, with main()'s error reporting.
+int RunInWorker(const std::vector<std::string>& args) {
   try {
     return RunCommand(args);
   } catch (const InputError& e) {
     std::cerr << "fathom: error: " << e.what() << "\n";
     return kExitBadInput;
+  } catch (const OutputError& e) {
+    std::cerr << "fathom: error: " << e.what() << "\n";
+    return kExitWriteFailed;
   } catch (const std::exception& e) {
     std::cerr << "fathom: internal error: " << e.what() << "\n";
+    return kExitInternal;
+  } catch (...) {
+    std::cerr << "fathom: internal error: an exception that is not a std::exception\n";
     return kExitInternal;
   }
 }
@@ -119,7 +125,9 @@ int PlanCommand(const std::vector<std::string>& args) {
 int RunPlanCommand(const std::vector<std::string>& args) {
   const std::vector<OptionSpec> options = {{"jobs", true, false, "runs at a time (-j N; default: the CPUs)"},
                                            {"only", true, false, "run only these ids: 3,7,10-12"},
-                                           {"quiet", false, false, "no progress line and no closing line"}};
+                                           {"quiet", false, false, "no progress line and no closing line"},
+                                           {"plugin-timeout", true, false,
+                                            "each run's --plugin-timeout (fathom run), s of wall time"}};
   const ParsedArgs a = ParseArgs(args, options);
   const std::string dir = OneDir(a, "run", "plan folder");
   const Plan plan = ReadPlan(dir);
@@ -130,9 +138,14 @@ int RunPlanCommand(const std::vector<std::string>& args) {
     throw InputError("option --jobs: expected a whole number from 1 to 4096, got '" + a.Get("jobs") + "'");
   if (a.Has("only")) o.only = ParseIdList(a.Get("only"), plan);
   o.quiet = a.Has("quiet");
-  o.run = RunInChild;
-  // The plugins' libraries, loaded once here: every forked run finds them
-  // mapped and relocated already (a bad world is left to its run to report).
+  o.run = RunInWorker;
+  if (a.Has("plugin-timeout")) {
+    ParseOptionNumber("plugin-timeout", a.Get("plugin-timeout"), 0.0, 1e9);  // refused here, not in every run
+    o.run_args = {"--plugin-timeout", a.Get("plugin-timeout")};
+  }
+  // The plugins' libraries, loaded once here: every worker forked from this
+  // process finds them mapped and relocated already (a bad world is left to
+  // its run to report).
   PluginLoader preload;
   std::shared_ptr<const Model> warm;
   if (!plan.rows.empty()) try {

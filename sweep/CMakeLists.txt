@@ -13,7 +13,8 @@ add_library(fathom_sweep STATIC
   run_state.cc
   slurm.cc
   stats.cc
-  sweep_spec.cc)
+  sweep_spec.cc
+  worker.cc)
 fathom_layer(fathom_sweep sweep PUBLIC)  # "sweep/..."; sim and render come with fathom_render
 target_link_libraries(fathom_sweep
   PUBLIC fathom_render
@@ -34,6 +35,7 @@ if(FATHOM_BUILD_TESTS)
     target_compile_definitions(test_${t} PRIVATE FATHOM_EXE="$<TARGET_FILE:fathom>")
   endforeach()
   target_link_libraries(test_sweep_run PRIVATE util)  # forkpty: the progress line on a terminal
+  add_dependencies(test_sweep_run test_misbehave)     # runs that crash their worker
   # The real Slurm test: its own munged, slurmctld and slurmd in a temporary
   # folder, stopped by pid whatever happens; fails (never skips) without
   # slurm-wlm and munge (scripts/setup.sh installs them).

@@ -12,16 +12,12 @@
 #include <cstring>
 #include <deque>
 #include <filesystem>
-#include <fstream>
-#include <functional>
-#include <iostream>
-#include <map>
 #include <set>
 #include <sstream>
-#include <thread>
 
 #include "sim/error.h"
 #include "sweep/run_state.h"
+#include "sweep/worker.h"
 
 namespace fathom::sweep {
 namespace {
@@ -29,8 +25,9 @@ namespace {
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 
-// SIGINT/SIGTERM set g_stop; they and SIGCHLD wake the loop through a self-pipe,
-// so a finished run is reaped at once (no polling delay per run).
+// SIGINT/SIGTERM set g_stop; they and SIGCHLD wake the loop through a self-pipe
+// (a worker's reply or end wakes it through the worker's pipe), so nothing
+// waits for a polling period.
 volatile sig_atomic_t g_stop = 0;
 int g_wake[2] = {-1, -1};
 void Wake() {
@@ -43,86 +40,6 @@ void OnStop(int) {
   Wake();
 }
 void OnChild(int) { Wake(); }
-
-struct Running {
-  std::string id;
-  Clock::time_point start;
-};
-
-std::string ReadText(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-// The run's stderr as its message: trimmed, without the line that names the
-// .partial folder (the run is in runs/<id>/ by the time anyone reads it).
-std::string Message(const std::string& text) {
-  std::istringstream in(text);
-  std::string line, out;
-  while (std::getline(in, line)) {
-    if (line.find("partial output kept in") != std::string::npos) continue;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (line.empty()) continue;
-    out += (out.empty() ? "" : "\n") + line;
-  }
-  if (out.size() > 4000) out = out.substr(0, 4000) + " ...";
-  return out;
-}
-
-void RemoveOurs(const fs::path& p) {
-  std::error_code ec;
-  fs::remove_all(p, ec);
-  if (ec) throw InputError(p.string() + ": cannot remove: " + ec.message());
-}
-
-// A child process for one run: a fork of this process (the executable and its
-// libraries are loaded already, so a run does not pay an exec and dynamic
-// linking), with the signal handlers back to their defaults, stdin from
-// /dev/null, stdout and stderr into status/<id>.log, calling `run` with the
-// arguments of `fathom run`.
-pid_t Spawn(const std::string& dir, const Plan& plan, const Plan::Row& row,
-            const std::function<int(const std::vector<std::string>&)>& run) {
-  std::vector<std::string> args = {plan.world, "--out", PartialDir(dir, row.id).string(), "--seed",
-                                   std::to_string(row.seed), "--quiet"};
-  for (const SetOverride& o : plan.OverridesOf(row)) {
-    args.push_back("--set");
-    args.push_back(o.path + "=" + o.value);
-  }
-  const std::string log = StatusLogPath(dir, row.id).string();
-  const int fd = open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0) throw InputError(log + ": cannot create: " + std::strerror(errno));
-  std::fflush(nullptr);
-  std::cout.flush();
-  const pid_t pid = fork();
-  if (pid < 0) {
-    close(fd);
-    throw std::runtime_error(std::string("fork: ") + std::strerror(errno));
-  }
-  if (pid > 0) {
-    close(fd);
-    return pid;
-  }
-  // The child.
-  signal(SIGINT, SIG_DFL);
-  signal(SIGTERM, SIG_DFL);
-  signal(SIGCHLD, SIG_DFL);
-  const int null = open("/dev/null", O_RDONLY);
-  if (null >= 0) dup2(null, 0);
-  dup2(fd, 1);
-  dup2(fd, 2);
-  int code = 1;
-  try {
-    code = run(args);
-  } catch (...) {
-    code = 1;
-  }
-  std::cout.flush();
-  std::cerr.flush();
-  std::fflush(nullptr);
-  _exit(code);
-}
 
 std::string Duration(double s) {
   char buf[32];
@@ -190,29 +107,47 @@ RunReport RunLocally(const std::string& dir, const Plan& plan, const RunOptions&
   }
 
   if (pipe2(g_wake, O_CLOEXEC | O_NONBLOCK) != 0) throw std::runtime_error(std::string("pipe: ") + std::strerror(errno));
-  struct sigaction sa {}, sc {}, old_int {}, old_term {}, old_chld {};
+  struct sigaction sa {}, sc {}, sp {}, old_int {}, old_term {}, old_chld {}, old_pipe {};
   sa.sa_handler = OnStop;
   sigemptyset(&sa.sa_mask);
   sc.sa_handler = OnChild;
   sigemptyset(&sc.sa_mask);
   sc.sa_flags = SA_NOCLDSTOP;
+  sp.sa_handler = SIG_IGN;  // a request to a worker that just died: EPIPE, not death
+  sigemptyset(&sp.sa_mask);
   g_stop = 0;
   sigaction(SIGINT, &sa, &old_int);
   sigaction(SIGTERM, &sa, &old_term);
   sigaction(SIGCHLD, &sc, &old_chld);
+  sigaction(SIGPIPE, &sp, &old_pipe);
   const auto restore = [&] {
     sigaction(SIGINT, &old_int, nullptr);
     sigaction(SIGTERM, &old_term, nullptr);
     sigaction(SIGCHLD, &old_chld, nullptr);
+    sigaction(SIGPIPE, &old_pipe, nullptr);
     close(g_wake[0]), close(g_wake[1]);
     g_wake[0] = g_wake[1] = -1;
+  };
+
+  // The job slots: one worker each (sweep/worker.h), started when there is
+  // work for it, replaced when it dies.
+  struct Slot {
+    Worker w;
+    const Plan::Row* row = nullptr;  // the run it is on
+    Clock::time_point start;
+  };
+  std::vector<Slot> slots(static_cast<size_t>(std::max(1, std::min<int>(opt.jobs, static_cast<int>(todo.size())))));
+  const auto busy = [&] {
+    int n = 0;
+    for (const Slot& s : slots) n += s.row != nullptr;
+    return n;
   };
 
   const bool progress = !opt.quiet && isatty(STDERR_FILENO);
   const auto t0 = Clock::now();
   auto last_line = t0 - std::chrono::seconds(1);
-  std::map<pid_t, Running> running;
-  bool forwarded = false;  // SIGINT sent to the running runs
+  bool forwarded = false;  // the stop passed on to the workers
+  int idle_deaths = 0;     // workers that died without a run, in a row
   const int total_todo = static_cast<int>(todo.size());
   const auto show = [&](bool force) {
     if (!progress) return;
@@ -224,95 +159,177 @@ RunReport RunLocally(const std::string& dir, const Plan& plan, const RunOptions&
     std::string eta = "-";
     if (done > 0) eta = Duration(elapsed / done * (total_todo - done));
     std::fprintf(stderr, "\r\033[K[sweep] %s  %d/%d done  %d failed  %d running  ETA %s%s", plan.name.c_str(),
-                 done + rep.skipped, rep.selected, rep.failed, static_cast<int>(running.size()), eta.c_str(),
-                 g_stop ? "  (stopping)" : "");
+                 done + rep.skipped, rep.selected, rep.failed, busy(), eta.c_str(), g_stop ? "  (stopping)" : "");
     std::fflush(stderr);
   };
-  const auto finish = [&](pid_t pid, int wstatus) {
-    const Running r = running.at(pid);
-    running.erase(pid);
-    const double wall = std::chrono::duration<double>(Clock::now() - r.start).count();
-    // Stopped with the sweep, not a result: killed by the signal, or a run
-    // that caught it and ended as "interrupted" (exit 128 + SIGINT or SIGTERM,
-    // fathom run's own handling).
-    const bool interrupted = WIFSIGNALED(wstatus) ||
-                             (WIFEXITED(wstatus) && (WEXITSTATUS(wstatus) == 128 + SIGINT ||
-                                                     WEXITSTATUS(wstatus) == 128 + SIGTERM));
-    if (g_stop && interrupted) {
-      RemoveOurs(PartialDir(dir, r.id));
-      fs::remove(StatusLogPath(dir, r.id), ec);
-      ++rep.left;
+  const auto count = [&](const std::string& id, int code, const std::string& message) {
+    if (code == 0) {
+      ++rep.ok;
       return;
     }
-    RunStatus s;
-    s.present = true;
-    s.wall_seconds = wall;
-    if (WIFEXITED(wstatus)) {
-      s.exit_code = WEXITSTATUS(wstatus);
-    } else if (WIFSIGNALED(wstatus)) {
-      s.signal = WTERMSIG(wstatus);
-      s.exit_code = 128 + s.signal;
+    ++rep.failed;
+    if (!opt.quiet) {
+      const std::string first = message.substr(0, message.find('\n'));
+      std::fprintf(stderr, "%s[sweep] run %s failed (exit %d): %s\n", progress ? "\r\033[K" : "", id.c_str(), code,
+                   first.c_str());
     }
-    s.message = Message(ReadText(StatusLogPath(dir, r.id)));
-    if (s.signal && s.message.empty()) s.message = std::string("killed by signal ") + strsignal(s.signal);
-    const fs::path final_dir = RunDir(dir, r.id), partial = PartialDir(dir, r.id);
-    RemoveOurs(final_dir);
-    if (fs::exists(partial)) {
-      fs::rename(partial, final_dir, ec);
-      if (ec) throw InputError(partial.string() + ": cannot rename to " + final_dir.string() + ": " + ec.message());
-    }
-    WriteStatus(dir, r.id, s);
-    fs::remove(StatusLogPath(dir, r.id), ec);
-    if (s.exit_code == 0) {
-      ++rep.ok;
+  };
+  // Stopped with the sweep, not a result: a run killed by the signal, or one
+  // that caught it and ended as "interrupted" (fathom run's exit 130 / 143).
+  const auto stopped = [](bool signaled, int code) {
+    return signaled || code == 128 + SIGINT || code == 128 + SIGTERM;
+  };
+  const auto close_requests = [](Slot& s) {
+    if (s.w.requests >= 0) close(s.w.requests);
+    s.w.requests = -1;
+  };
+  // A reply: the run ended in the worker, which goes on.
+  const auto on_reply = [&](Slot& s, const WorkerReply& r) {
+    if (!s.row || r.row != static_cast<int32_t>(s.row - plan.rows.data()))
+      throw std::runtime_error("fathom sweep: a worker replied for a run it was not given");
+    const std::string id = s.row->id;
+    s.row = nullptr;
+    if (r.recorded) {
+      count(id, r.exit_code, r.exit_code == 0 ? std::string() : ReadStatus(dir, id).message);
+    } else if (g_stop && stopped(false, r.exit_code)) {
+      DiscardRun(dir, id);
+      ++rep.left;
     } else {
-      ++rep.failed;
-      if (!opt.quiet) {
-        const std::string first = s.message.substr(0, s.message.find('\n'));
-        std::fprintf(stderr, "%s[sweep] run %s failed (exit %d): %s\n", progress ? "\r\033[K" : "", r.id.c_str(),
-                     s.exit_code, first.c_str());
-      }
+      count(id, r.exit_code, RecordRun(dir, id, r.exit_code, 0, r.wall_seconds, s.w.pid).message);
     }
+  };
+  // A worker ended: the run it was on (if any) ended with it.
+  const auto on_death = [&](Slot& s, int wstatus) {
+    const int pid = s.w.pid;
+    close_requests(s);
+    close(s.w.replies);
+    s.w = Worker{};
+    if (!s.row) {
+      ++idle_deaths;
+      return;
+    }
+    idle_deaths = 0;
+    const std::string id = s.row->id;
+    s.row = nullptr;
+    const int code = WIFEXITED(wstatus) ? WEXITSTATUS(wstatus) : 128 + WTERMSIG(wstatus);
+    if (IsFinished(dir, id)) {  // recorded, then stopped before its reply was read
+      const RunStatus st = ReadStatus(dir, id);
+      count(id, st.exit_code, st.message);
+    } else if (g_stop && stopped(WIFSIGNALED(wstatus), code)) {
+      DiscardRun(dir, id);
+      ++rep.left;
+    } else {
+      const double wall = std::chrono::duration<double>(Clock::now() - s.start).count();
+      count(id, code, RecordRun(dir, id, code, WIFSIGNALED(wstatus) ? WTERMSIG(wstatus) : 0, wall, pid).message);
+    }
+  };
+  // Reads a reply if one is there (fixed size: whole or not at all). 1: read, 0: the pipe ended, -1: none yet.
+  const auto read_reply = [](const Slot& s, WorkerReply* r) {
+    for (;;) {
+      const ssize_t n = read(s.w.replies, r, sizeof *r);
+      if (n == static_cast<ssize_t>(sizeof *r)) return 1;
+      if (n < 0 && errno == EINTR) continue;
+      if (n == 0) return 0;
+      if (n < 0 && errno == EAGAIN) return -1;
+      throw std::runtime_error("fathom sweep: a worker's reply is unreadable");
+    }
+  };
+  const auto reap = [&](Slot& s, int options) {
+    int wstatus = 0;
+    const pid_t got = waitpid(s.w.pid, &wstatus, options);
+    if (got != s.w.pid) return false;
+    WorkerReply r;
+    if (read_reply(s, &r) == 1) on_reply(s, r);  // its last reply, written before it died
+    on_death(s, wstatus);
+    show(true);
+    return true;
+  };
+  const auto start_worker = [&](Slot& s) {
+    std::vector<int> inherited = {g_wake[0], g_wake[1]};
+    for (const Slot& o : slots)
+      if (o.w.pid > 0) inherited.insert(inherited.end(), {o.w.requests, o.w.replies});
+    s.w = StartWorker(dir, plan, opt.run, opt.run_args, inherited);
+  };
+  const auto dispatch = [&](Slot& s) {
+    const Plan::Row* row = todo.front();
+    ClearRun(dir, row->id);
+    const std::string log = StatusLogPath(dir, row->id).string();
+    const int fd = open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+    if (fd < 0) throw InputError(log + ": cannot create: " + std::strerror(errno));
+    close(fd);
+    const int32_t index = static_cast<int32_t>(row - plan.rows.data());
+    if (write(s.w.requests, &index, sizeof index) != static_cast<ssize_t>(sizeof index)) {
+      close_requests(s);  // it died: reaped below, the run goes to another
+      return;
+    }
+    todo.pop_front();
+    s.row = row;
+    s.start = Clock::now();
   };
 
   try {
-    const auto stop_at = [&] { return Clock::now(); };
     Clock::time_point kill_after{};
-    while (!todo.empty() || !running.empty()) {
+    for (;;) {
       if (g_stop && !forwarded) {
         forwarded = true;
-        for (const auto& [pid, r] : running) kill(pid, SIGINT);
-        kill_after = stop_at() + std::chrono::seconds(10);
+        for (Slot& s : slots) {
+          if (s.row) kill(s.w.pid, SIGINT);
+          close_requests(s);
+        }
+        kill_after = Clock::now() + std::chrono::seconds(10);
       }
-      if (forwarded && stop_at() > kill_after)
-        for (const auto& [pid, r] : running) kill(pid, SIGKILL);
-      while (!g_stop && !todo.empty() && static_cast<int>(running.size()) < opt.jobs) {
-        const Plan::Row* row = todo.front();
-        todo.pop_front();
-        RemoveOurs(PartialDir(dir, row->id));
-        RemoveOurs(RunDir(dir, row->id));
-        fs::remove(StatusPath(dir, row->id), ec);
-        const pid_t pid = Spawn(dir, plan, *row, opt.run);
-        running[pid] = {row->id, Clock::now()};
+      if (forwarded && Clock::now() > kill_after)
+        for (const Slot& s : slots)
+          if (s.row) kill(s.w.pid, SIGKILL);
+      for (Slot& s : slots)
+        if (s.w.pid > 0) reap(s, WNOHANG);
+      if (idle_deaths > 3 * static_cast<int>(slots.size()))
+        throw std::runtime_error("fathom sweep: its worker processes keep ending before they run anything");
+      for (Slot& s : slots) {
+        if (g_stop || todo.empty()) break;
+        if (s.w.pid <= 0) start_worker(s);
+        if (!s.row && s.w.requests >= 0) dispatch(s);
       }
-      if (g_stop && running.empty()) break;
-      int wstatus = 0;
-      const pid_t pid = waitpid(-1, &wstatus, WNOHANG);
-      if (pid > 0 && running.count(pid)) {
-        finish(pid, wstatus);
-        show(true);
-        continue;
-      }
+      if (todo.empty() || g_stop)
+        for (Slot& s : slots)
+          if (!s.row) close_requests(s);  // done with it: it ends
+      bool alive = false;
+      std::vector<pollfd> fds = {{g_wake[0], POLLIN, 0}};
+      std::vector<Slot*> of;
+      for (Slot& s : slots)
+        if (s.w.pid > 0) {
+          alive = true;
+          fds.push_back({s.w.replies, POLLIN, 0});
+          of.push_back(&s);
+        }
+      if (!alive && (todo.empty() || g_stop)) break;
       show(false);
-      pollfd pfd{g_wake[0], POLLIN, 0};
-      poll(&pfd, 1, 250);  // until a run ends, a signal, or the next progress update
+      poll(fds.data(), fds.size(), 250);  // until a reply, a worker's end, a signal, or the next progress update
+      for (size_t k = 1; k < fds.size(); ++k) {
+        if (!(fds[k].revents & (POLLIN | POLLHUP | POLLERR))) continue;
+        Slot& s = *of[k - 1];
+        WorkerReply r;
+        const int got = read_reply(s, &r);
+        if (got == 1) {
+          on_reply(s, r);
+          show(true);
+        } else if (got == 0) {
+          reap(s, 0);  // its end: it is exiting
+        }
+      }
       char drain[64];
       while (read(g_wake[0], drain, sizeof drain) > 0) {
       }
     }
   } catch (...) {
-    for (const auto& [pid, r] : running) kill(pid, SIGKILL);
-    for (const auto& [pid, r] : running) waitpid(pid, nullptr, 0);
+    for (Slot& s : slots)
+      if (s.w.pid > 0) kill(s.w.pid, SIGKILL);
+    for (Slot& s : slots)
+      if (s.w.pid > 0) {
+        waitpid(s.w.pid, nullptr, 0);
+        close(s.w.replies);
+        close_requests(s);
+      }
     restore();
     throw;
   }

@@ -1,10 +1,11 @@
 // Runs a plan's runs on this machine (`fathom sweep run`), at most `jobs` at a
-// time, each in its own child process: a fork of this one that calls `run`
-// (the CLI passes the function behind `fathom run`) with the arguments
-//   WORLD --out DIR/runs/<id>.partial --seed S --quiet --set path=value ...
-// so a run is exactly what `fathom run` writes, a run that crashes takes
-// nothing else with it, and no run pays an exec of the executable. This
-// process must be single-threaded (it forks). Layout and the finished rule:
+// time: one job slot per job, each a long-lived worker process forked from
+// this one (sweep/worker.h) that runs its runs one after another with the
+// function behind `fathom run`, so a run is exactly what `fathom run` writes
+// and pays no exec and no fork. A run that crashes, aborts or times out ends
+// only its worker: the run is recorded as failed and a new worker takes the
+// slot. This process only hands out runs and counts what comes back; it must
+// be single-threaded (it forks). Layout and the finished rule:
 // sweep/run_state.h.
 //
 // - Finished runs are skipped; anything else of a selected run (a .partial
@@ -19,11 +20,11 @@
 #ifndef FATHOM_SWEEP_LOCAL_RUNNER_H_
 #define FATHOM_SWEEP_LOCAL_RUNNER_H_
 
-#include <functional>
 #include <string>
 #include <vector>
 
 #include "sweep/plan.h"
+#include "sweep/worker.h"
 
 namespace fathom::sweep {
 
@@ -31,8 +32,10 @@ struct RunOptions {
   int jobs = 1;
   std::vector<std::string> only;  // run ids; empty = every run of the plan
   bool quiet = false;
-  // One run, in the child: `fathom run`'s arguments -> its exit code (exceptions: 1).
-  std::function<int(const std::vector<std::string>&)> run;
+  // One run, in a worker: `fathom run`'s arguments -> its exit code (exceptions: 1).
+  RunFunction run;
+  // Arguments added to every run's (`fathom run`'s), e.g. {"--plugin-timeout", "2"}.
+  std::vector<std::string> run_args;
 };
 
 struct RunReport {

@@ -11,6 +11,8 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <set>
 #include <nlohmann/json.hpp>
 #include <thread>
 
@@ -253,44 +255,163 @@ TEST(SweepRun, OnlyAndErrors) {
   fs::remove_all(d);
 }
 
+// SIGINT to the sweep alone (as `kill` sends it), and to its whole process
+// group (as Ctrl-C on a terminal does: the workers get it too).
 TEST(SweepRun, SigintStopsCleanlyAndResumes) {
-  const std::string d = MakeSweepDir(R"(<sweep name="tiny" world="@WORLD@">
+  for (const bool group : {false, true}) {
+    SCOPED_TRACE(group ? "SIGINT to the process group" : "SIGINT to the sweep");
+    const std::string d = MakeSweepDir(R"(<sweep name="tiny" world="@WORLD@">
   <parameter path="physics.duration" values="0.2 60 60"/>
+</sweep>
+)");
+    const std::string plan = d + "/plan";
+    ASSERT_EQ(Fathom("sweep plan " + d + "/tiny.sweep --out " + plan).code, 0);
+    const std::string err = d + "/err";
+    const pid_t pid = fork();
+    if (pid == 0) {
+      if (group) setpgid(0, 0);
+      freopen(err.c_str(), "w", stderr);
+      execl(FATHOM_EXE, FATHOM_EXE, "sweep", "run", plan.c_str(), "-j", "1", static_cast<char*>(nullptr));
+      _exit(127);
+    }
+    if (group) setpgid(pid, pid);  // whichever of the two runs first
+    // Wait for the first run to finish and the second to start, then interrupt.
+    const auto t0 = std::chrono::steady_clock::now();
+    while (!(fs::exists(plan + "/status/0000.json") && fs::exists(plan + "/runs/0001.partial/summary.json") == false &&
+             fs::exists(plan + "/runs/0001.partial")) &&
+           std::chrono::steady_clock::now() - t0 < std::chrono::seconds(60))
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    ASSERT_TRUE(fs::exists(plan + "/runs/0001.partial"));
+    kill(group ? -pid : pid, SIGINT);
+    int st = 0;
+    waitpid(pid, &st, 0);
+    ASSERT_TRUE(WIFEXITED(st));
+    EXPECT_EQ(WEXITSTATUS(st), 130);
+    EXPECT_NE(ReadFile(err).find("[sweep] interrupted: 1 of 3 runs finished and kept, 2 to do: `fathom sweep run " +
+                                 plan + "` resumes"),
+              std::string::npos)
+        << ReadFile(err);
+    EXPECT_TRUE(fs::exists(plan + "/runs/0000/summary.json"));
+    EXPECT_FALSE(fs::exists(plan + "/runs/0001.partial"));
+    EXPECT_FALSE(fs::exists(plan + "/runs/0001"));
+    EXPECT_FALSE(fs::exists(plan + "/status/0001.json"));
+    EXPECT_FALSE(fs::exists(plan + "/status/0001.log"));
+    // No worker is left behind (none holds the folder open or runs on).
+    if (group) EXPECT_EQ(kill(-pid, 0), -1);
+    const Result r = Fathom("sweep run " + plan + " -j 2");
+    EXPECT_EQ(r.code, 0) << r.err;
+    EXPECT_NE(r.err.find("3 runs: 2 ok, 0 failed, 1 already done"), std::string::npos) << r.err;
+    fs::remove_all(d);
+  }
+}
+
+nlohmann::json Status(const std::string& plan, const std::string& id) {
+  std::ifstream in(plan + "/status/" + id + ".json");
+  return nlohmann::json::parse(in);
+}
+
+// One worker runs every run of -j 1, one after another in one process: each
+// run's log is byte for byte what `fathom run` writes in a process of its own
+// (a closed-loop world with seeded sensor noise, guidance, two controllers, a
+// QP allocator and metrics: state left over from the run before would show).
+TEST(SweepRun, OneWorkerRunsManyRunsExactlyAsFathomRun) {
+  const std::string world = std::string(FATHOM_SOURCE_DIR) + "/worlds/thesis/e10_lawnmower_tank.world";
+  const std::string d = MakeSweepDir(R"(<sweep name="many" world=")" + world + R"(">
+  <set path="physics.duration" value="3"/>
+  <parameter path="vehicle[rov].plugin[smc_improved].model_error" values="1 1.2"/>
+  <replicates count="3" first_seed="5"/>
 </sweep>
 )");
   const std::string plan = d + "/plan";
   ASSERT_EQ(Fathom("sweep plan " + d + "/tiny.sweep --out " + plan).code, 0);
-  const std::string err = d + "/err";
-  const pid_t pid = fork();
-  if (pid == 0) {
-    freopen(err.c_str(), "w", stderr);
-    execl(FATHOM_EXE, FATHOM_EXE, "sweep", "run", plan.c_str(), "-j", "1", static_cast<char*>(nullptr));
-    _exit(127);
+  const Result r = Fathom("sweep run " + plan + " -j 1 --quiet");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const CsvTable t = ReadCsv(plan + "/plan.csv");
+  ASSERT_EQ(t.rows.size(), 6u);
+  std::set<int> workers;
+  for (const auto& row : t.rows) {
+    const std::string id = row[0], ref = d + "/ref" + id;
+    workers.insert(Status(plan, id)["worker_pid"].get<int>());
+    const Result rr = Fathom("run " + world + " --out " + ref + " --quiet --seed " + row[1] +
+                             " --set physics.duration=3 --set 'vehicle[rov].plugin[smc_improved].model_error=" + row[2] + "'");
+    ASSERT_EQ(rr.code, 0) << rr.err;
+    const std::string log = ReadFile(plan + "/runs/" + id + "/rov.csv");
+    EXPECT_GT(std::count(log.begin(), log.end(), '\n'), 60) << id;  // 3 s at 20 Hz and the header
+    EXPECT_EQ(log, ReadFile(ref + "/rov.csv")) << id;
+    EXPECT_EQ(Summary(plan + "/runs/" + id + "/summary.json"), Summary(ref + "/summary.json")) << id;
   }
-  // Wait for the first run to finish and the second to start, then interrupt.
-  const auto t0 = std::chrono::steady_clock::now();
-  while (!(fs::exists(plan + "/status/0000.json") && fs::exists(plan + "/runs/0001.partial/summary.json") == false &&
-           fs::exists(plan + "/runs/0001.partial")) &&
-         std::chrono::steady_clock::now() - t0 < std::chrono::seconds(60))
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  ASSERT_TRUE(fs::exists(plan + "/runs/0001.partial"));
-  kill(pid, SIGINT);
-  int st = 0;
-  waitpid(pid, &st, 0);
-  ASSERT_TRUE(WIFEXITED(st));
-  EXPECT_EQ(WEXITSTATUS(st), 130);
-  EXPECT_NE(ReadFile(err).find("[sweep] interrupted: 1 of 3 runs finished and kept, 2 to do: `fathom sweep run " +
-                               plan + "` resumes"),
-            std::string::npos)
-      << ReadFile(err);
-  EXPECT_TRUE(fs::exists(plan + "/runs/0000/summary.json"));
-  EXPECT_FALSE(fs::exists(plan + "/runs/0001.partial"));
-  EXPECT_FALSE(fs::exists(plan + "/runs/0001"));
-  EXPECT_FALSE(fs::exists(plan + "/status/0001.json"));
-  EXPECT_FALSE(fs::exists(plan + "/status/0001.log"));
-  const Result r = Fathom("sweep run " + plan + " -j 2");
-  EXPECT_EQ(r.code, 0) << r.err;
-  EXPECT_NE(r.err.find("3 runs: 2 ok, 0 failed, 1 already done"), std::string::npos) << r.err;
+  // The replicates differ (the noise is seeded per run), so equal logs are not trivially equal.
+  EXPECT_NE(ReadFile(plan + "/runs/0000/rov.csv"), ReadFile(plan + "/runs/0001/rov.csv"));
+  ASSERT_EQ(workers.size(), 1u);
+  EXPECT_GT(*workers.begin(), 0);
+  fs::remove_all(d);
+}
+
+// A run that crashes, aborts, calls exit() or hangs past --plugin-timeout ends
+// only its worker: it is recorded as failed with its exit code and message,
+// a new worker takes the slot, and the runs after it are exactly fathom run's.
+TEST(SweepRun, CrashingRunsEndOnlyTheirWorker) {
+  const std::string d = fathom::testing::TempDir("fathom_sweep");
+  std::string world = ReadFile(kWorld);
+  world = Replace(world, "../../models/", std::string(FATHOM_SOURCE_DIR) + "/models/");
+  const std::string mb = std::string(FATHOM_TEST_PLUGIN_DIR) + "/fathom_test_misbehave.so";
+  world = Replace(world, "<plugin file=\"restoring\"/>",
+                  "<plugin file=\"restoring\"/>\n    <plugin file=\"" + mb + "\" name=\"mb\" mode=\"segfault\" at=\"0.5\"/>");
+  std::ofstream(d + "/crash.world") << world;
+  // at = 2 is after the end (1 s): those runs end well.
+  std::ofstream(d + "/crash.sweep") << R"(<sweep name="crash" world=")" + d + R"(/crash.world">
+  <parameter path="vehicle[rov].plugin[mb].mode" values="segfault abort hang exit"/>
+  <parameter path="vehicle[rov].plugin[mb].at" values="0.5 2"/>
+</sweep>
+)";
+  const std::string plan = d + "/plan";
+  ASSERT_EQ(Fathom("sweep plan " + d + "/crash.sweep --out " + plan).code, 0);
+  const Result r = Fathom("sweep run " + plan + " -j 1 --plugin-timeout 0.3");
+  EXPECT_EQ(r.code, 5) << r.err;
+  EXPECT_NE(r.err.find("[sweep] crash: 8 runs: 4 ok, 4 failed, 0 already done, in "), std::string::npos) << r.err;
+  const CsvTable t = ReadCsv(plan + "/plan.csv");
+  ASSERT_EQ(t.rows.size(), 8u);
+  const std::string kMb = "plugin 'mb' (test_misbehave) of vehicle 'rov' ";
+  const std::map<std::string, std::pair<std::string, std::string>> expect = {
+      {"segfault", {"crashed", kMb + "crashed in step at t=0.5 s: SIGSEGV"}},
+      {"abort", {"crashed", kMb + "crashed in step at t=0.5 s: SIGABRT"}},
+      {"hang", {"plugin_timeout", kMb + "did not return from step within 0.3 s of wall time"}},
+      {"exit", {"plugin_exit", kMb + "called exit() in step at t=0.5 s"}}};
+  std::vector<int> pid;
+  for (const auto& row : t.rows) {
+    const std::string id = row[0], run = plan + "/runs/" + id;
+    SCOPED_TRACE(id + " " + row[2] + " at " + row[3]);
+    const nlohmann::json st = Status(plan, id);
+    pid.push_back(st["worker_pid"].get<int>());
+    EXPECT_FALSE(fs::exists(run + ".partial"));
+    EXPECT_FALSE(fs::exists(plan + "/status/" + id + ".log"));
+    std::ifstream in(run + "/summary.json");
+    const nlohmann::json sum = nlohmann::json::parse(in);
+    if (row[3] == "0.5") {
+      EXPECT_EQ(st["exit_code"], 4);
+      EXPECT_EQ(st["signal"], 0);
+      EXPECT_EQ(sum["status"], expect.at(row[2]).first);
+      EXPECT_NE(st["message"].get<std::string>().find(expect.at(row[2]).second), std::string::npos) << st.dump();
+      EXPECT_NE(r.err.find("[sweep] run " + id + " failed (exit 4): fathom: " + expect.at(row[2]).second),
+                std::string::npos)
+          << r.err;
+      continue;
+    }
+    EXPECT_EQ(st["exit_code"], 0);
+    EXPECT_EQ(sum["status"], "ok");
+    const std::string ref = d + "/ref" + id;
+    const Result rr = Fathom("run " + d + "/crash.world --out " + ref + " --quiet --set 'vehicle[rov].plugin[mb].mode=" +
+                             row[2] + "' --set 'vehicle[rov].plugin[mb].at=2'");
+    ASSERT_EQ(rr.code, 0) << rr.err;
+    EXPECT_EQ(ReadFile(run + "/rov.csv"), ReadFile(ref + "/rov.csv"));
+    EXPECT_EQ(Summary(run + "/summary.json"), Summary(ref + "/summary.json"));
+  }
+  // Worker 1 ran 0000 and died; worker 2 ran 0001 and 0002 and died; ...
+  for (size_t k = 0; k + 1 < pid.size(); ++k) {
+    EXPECT_GT(pid[k], 0);
+    if (k % 2 == 0) EXPECT_NE(pid[k], pid[k + 1]) << k;  // after a crash: a new worker
+    else EXPECT_EQ(pid[k], pid[k + 1]) << k;              // after a good run: the same one
+  }
   fs::remove_all(d);
 }
 
