@@ -147,7 +147,7 @@ RunReport RunLocally(const std::string& dir, const Plan& plan, const RunOptions&
   const auto t0 = Clock::now();
   auto last_line = t0 - std::chrono::seconds(1);
   bool forwarded = false;  // the stop passed on to the workers
-  int idle_deaths = 0;     // workers that died without a run, in a row
+  int idle_deaths = 0;     // workers that died unasked without a run, since the last run
   const int total_todo = static_cast<int>(todo.size());
   const auto show = [&](bool force) {
     if (!progress) return;
@@ -201,11 +201,12 @@ RunReport RunLocally(const std::string& dir, const Plan& plan, const RunOptions&
   // A worker ended: the run it was on (if any) ended with it.
   const auto on_death = [&](Slot& s, int wstatus) {
     const int pid = s.w.pid;
+    const bool told_to_end = s.w.requests < 0;
     close_requests(s);
     close(s.w.replies);
     s.w = Worker{};
     if (!s.row) {
-      ++idle_deaths;
+      if (!told_to_end) ++idle_deaths;
       return;
     }
     idle_deaths = 0;
