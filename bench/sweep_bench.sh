@@ -9,8 +9,10 @@
 #      time against the runs' simulation wall time from their summary.json.
 #   3. Slurm's overhead per array task: tests/integration/sweep_slurm_test.py
 #      --bench 10 (a single-node Slurm of its own; needs slurm-wlm and munge).
+#   4. the runner's own concurrency whatever the machine's load: 20 runs that
+#      sleep 0.25 s of wall time each, -j1 against -j2 and -j4.
 # Usage: bench/sweep_bench.sh     FATHOM=path/to/fathom (default build/bin/fathom),
-#        PARTS="1 2 3" (which measurements), N60=100 (runs of the 60 s world)
+#        PARTS="1 2 3 4" (which measurements), N60=100 (runs of the 60 s world)
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 FATHOM="${FATHOM:-$ROOT/build/bin/fathom}"
@@ -20,7 +22,7 @@ trap 'rm -rf "$TMP"' EXIT
 N60="${N60:-100}"  # runs of the 60 s world
 echo "machine: $(nproc) CPUs, load average $(cut -d' ' -f1-3 /proc/loadavg)"
 
-want() { [[ " ${PARTS:-1 2 3} " == *" $1 "* ]]; }
+want() { [[ " ${PARTS:-1 2 3 4} " == *" $1 "* ]]; }
 
 if want 1; then
 cat >"$TMP/missions.sweep" <<XML
@@ -89,6 +91,28 @@ print(f"   wall: run -j1 {$w_full:.2f} s, the runs' simulation {sim_wall * n:.2f
       f"with plan and collect {($w_plan + $w_full + $w_coll - sim_wall * n) * 1000 / n:.1f} ms per run = "
       f"{100 * ($w_plan + $w_full + $w_coll - sim_wall * n) / (sim_wall * n):.1f} %")
 PYEOF
+fi
+
+if want 4; then
+# The runner's own concurrency, apart from how much CPU the machine gives: 20
+# runs that each sleep 0.25 s of wall time in a plugin (the test plugin
+# fathom_test_misbehave, mode="sleep") and simulate 0.1 s.
+MB="$(dirname "$FATHOM")/../test_plugins/fathom_test_misbehave.so"
+sed -e "s#../../models/#$ROOT/models/#" \
+    -e "s#<plugin file=\"restoring\"/>#<plugin file=\"restoring\"/><plugin file=\"$MB\" name=\"mb\" mode=\"sleep\" at=\"0.05\" seconds=\"0.25\"/>#" \
+    "$ROOT/tests/data/sweep_tiny.world" >"$TMP/sleep.world"
+cat >"$TMP/sleep.sweep" <<XML
+<sweep name="sleep" world="$TMP/sleep.world">
+  <set path="physics.duration" value="0.1"/>
+  <replicates count="20" first_seed="1"/>
+</sweep>
+XML
+for j in 1 2 4; do
+  "$FATHOM" sweep plan "$TMP/sleep.sweep" --out "$TMP/s$j" 2>/dev/null
+  /usr/bin/time -f "%e" -o "$TMP/time_s$j" "$FATHOM" sweep run "$TMP/s$j" -j $j --quiet
+  eval "s_j$j=$(cat "$TMP/time_s$j")"
+done
+"$PY" -c "print(f'4. the runner alone: 20 runs that sleep 0.25 s each: -j1 {$s_j1:.2f} s, -j2 {$s_j2:.2f} s ({$s_j1 / $s_j2:.2f}x), -j4 {$s_j4:.2f} s ({$s_j1 / $s_j4:.2f}x)')"
 fi
 
 if want 3; then
