@@ -412,6 +412,23 @@ TEST(SweepRun, CrashingRunsEndOnlyTheirWorker) {
     if (k % 2 == 0) EXPECT_NE(pid[k], pid[k + 1]) << k;  // after a crash: a new worker
     else EXPECT_EQ(pid[k], pid[k + 1]) << k;              // after a good run: the same one
   }
+  // Two slots at once, crashes in both: the same results, and a crash in one
+  // slot leaves the other's run alone.
+  const std::string plan2 = d + "/plan2";
+  ASSERT_EQ(Fathom("sweep plan " + d + "/crash.sweep --out " + plan2).code, 0);
+  const Result r2 = Fathom("sweep run " + plan2 + " -j 2 --plugin-timeout 0.3 --quiet");
+  EXPECT_EQ(r2.code, 5) << r2.err;
+  std::set<int> workers;
+  for (const auto& row : t.rows) {
+    const std::string id = row[0];
+    const nlohmann::json a = Status(plan, id), b = Status(plan2, id);
+    workers.insert(b["worker_pid"].get<int>());
+    EXPECT_EQ(b["exit_code"], a["exit_code"]) << id;
+    EXPECT_EQ(b["message"], a["message"]) << id;
+    EXPECT_EQ(ReadFile(plan2 + "/runs/" + id + "/rov.csv"), ReadFile(plan + "/runs/" + id + "/rov.csv")) << id;
+    EXPECT_EQ(Summary(plan2 + "/runs/" + id + "/summary.json"), Summary(plan + "/runs/" + id + "/summary.json")) << id;
+  }
+  EXPECT_GE(workers.size(), 5u);  // every crash took its worker with it
   fs::remove_all(d);
 }
 
