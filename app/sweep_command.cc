@@ -38,9 +38,10 @@ const char* kSweepUsage =
     "usage: fathom sweep COMMAND ...   (docs/sweeps.md)\n\n"
     "  plan SWEEP [--out DIR] [--force]   check the sweep file against its world, write DIR/plan.csv\n"
     "                                     (default DIR: sweeps/<sweep name>)\n"
-    "  run DIR [-j N] [--only IDS] [--quiet] [--plugin-timeout S]\n"
+    "  run DIR [-j N] [--only IDS] [--quiet] [--plugin-timeout S] [--timeout T]\n"
     "                                     run the plan here, N at a time (default: the number of CPUs);\n"
-    "                                     resumable: finished runs are skipped; S: each run's --plugin-timeout\n"
+    "                                     resumable: finished runs are skipped; S: each run's --plugin-timeout;\n"
+    "                                     T: a run's wall-time limit (stopped, recorded as failed)\n"
     "  collect DIR                        write DIR/results.csv, DIR/summary.md and DIR/plots/*.png\n"
     "  slurm DIR [--partition P] [--time T] [--max-parallel K] [--chunk C] [--cpus-per-task N] [--submit]\n"
     "                                     write DIR/slurm/sweep.sbatch (a job array); --submit runs sbatch\n"
@@ -127,7 +128,9 @@ int RunPlanCommand(const std::vector<std::string>& args) {
                                            {"only", true, false, "run only these ids: 3,7,10-12"},
                                            {"quiet", false, false, "no progress line and no closing line"},
                                            {"plugin-timeout", true, false,
-                                            "each run's --plugin-timeout (fathom run), s of wall time"}};
+                                            "each run's --plugin-timeout (fathom run), s of wall time"},
+                                           {"timeout", true, false,
+                                            "stop a run after this many s of wall time and record it as failed"}};
   const ParsedArgs a = ParseArgs(args, options);
   const std::string dir = OneDir(a, "run", "plan folder");
   const Plan plan = ReadPlan(dir);
@@ -143,6 +146,7 @@ int RunPlanCommand(const std::vector<std::string>& args) {
     ParseOptionNumber("plugin-timeout", a.Get("plugin-timeout"), 0.0, 1e9);  // refused here, not in every run
     o.run_args = {"--plugin-timeout", a.Get("plugin-timeout")};
   }
+  if (a.Has("timeout")) o.timeout = ParseOptionNumber("timeout", a.Get("timeout"), 0.0, 1e9);
   // The plugins' libraries, loaded once here: every worker forked from this
   // process finds them mapped and relocated already (a bad world is left to
   // its run to report).

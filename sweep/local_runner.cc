@@ -135,6 +135,7 @@ RunReport RunLocally(const std::string& dir, const Plan& plan, const RunOptions&
     Worker w;
     const Plan::Row* row = nullptr;  // the run it is on
     Clock::time_point start;
+    int timed_out = 0;  // 1: SIGTERM sent for the timeout, 2: SIGKILL too
   };
   std::vector<Slot> slots(static_cast<size_t>(std::max(1, std::min<int>(opt.jobs, static_cast<int>(todo.size())))));
   const auto busy = [&] {
@@ -183,13 +184,18 @@ RunReport RunLocally(const std::string& dir, const Plan& plan, const RunOptions&
     if (s.w.requests >= 0) close(s.w.requests);
     s.w.requests = -1;
   };
+  char timeout_note[128];
+  std::snprintf(timeout_note, sizeof timeout_note, "fathom sweep: the run timed out: stopped after %g s of wall time (--timeout)",
+                opt.timeout);
   // A reply: the run ended in the worker, which goes on.
   const auto on_reply = [&](Slot& s, const WorkerReply& r) {
     if (!s.row || r.row != static_cast<int32_t>(s.row - plan.rows.data()))
       throw std::runtime_error("fathom sweep: a worker replied for a run it was not given");
     const std::string id = s.row->id;
     s.row = nullptr;
-    if (r.recorded) {
+    if (s.timed_out && !r.recorded) {  // stopped by our SIGTERM (exit 143)
+      count(id, r.exit_code, RecordRun(dir, id, r.exit_code, 0, r.wall_seconds, s.w.pid, timeout_note).message);
+    } else if (r.recorded) {
       count(id, r.exit_code, r.exit_code == 0 ? std::string() : ReadStatus(dir, id).message);
     } else if (g_stop && stopped(false, r.exit_code)) {
       DiscardRun(dir, id);
@@ -213,14 +219,16 @@ RunReport RunLocally(const std::string& dir, const Plan& plan, const RunOptions&
     const std::string id = s.row->id;
     s.row = nullptr;
     const int code = WIFEXITED(wstatus) ? WEXITSTATUS(wstatus) : 128 + WTERMSIG(wstatus);
-    if (IsFinished(dir, id)) {  // recorded, then stopped before its reply was read
+    const double wall = std::chrono::duration<double>(Clock::now() - s.start).count();
+    if (s.timed_out && !IsFinished(dir, id)) {
+      count(id, code, RecordRun(dir, id, code, WIFSIGNALED(wstatus) ? WTERMSIG(wstatus) : 0, wall, pid, timeout_note).message);
+    } else if (IsFinished(dir, id)) {  // recorded, then stopped before its reply was read
       const RunStatus st = ReadStatus(dir, id);
       count(id, st.exit_code, st.message);
     } else if (g_stop && stopped(WIFSIGNALED(wstatus), code)) {
       DiscardRun(dir, id);
       ++rep.left;
     } else {
-      const double wall = std::chrono::duration<double>(Clock::now() - s.start).count();
       count(id, code, RecordRun(dir, id, code, WIFSIGNALED(wstatus) ? WTERMSIG(wstatus) : 0, wall, pid).message);
     }
   };
@@ -266,6 +274,7 @@ RunReport RunLocally(const std::string& dir, const Plan& plan, const RunOptions&
     todo.pop_front();
     s.row = row;
     s.start = Clock::now();
+    s.timed_out = 0;
   };
 
   try {
@@ -278,6 +287,20 @@ RunReport RunLocally(const std::string& dir, const Plan& plan, const RunOptions&
           close_requests(s);
         }
         kill_after = Clock::now() + std::chrono::seconds(10);
+      }
+      if (opt.timeout > 0 && !g_stop) {
+        const auto now = Clock::now();
+        for (Slot& s : slots) {
+          if (!s.row) continue;
+          const double age = std::chrono::duration<double>(now - s.start).count();
+          if (s.timed_out == 0 && age > opt.timeout) {
+            kill(s.w.pid, SIGTERM);
+            s.timed_out = 1;
+          } else if (s.timed_out == 1 && age > opt.timeout + kTimeoutGrace) {
+            kill(s.w.pid, SIGKILL);
+            s.timed_out = 2;
+          }
+        }
       }
       if (forwarded && Clock::now() > kill_after)
         for (const Slot& s : slots)
@@ -305,7 +328,8 @@ RunReport RunLocally(const std::string& dir, const Plan& plan, const RunOptions&
         }
       if (!alive && (todo.empty() || g_stop)) break;
       show(false);
-      poll(fds.data(), fds.size(), 250);  // until a reply, a worker's end, a signal, or the next progress update
+      // Until a reply, a worker's end, a signal, the next progress update or a run's time limit.
+      poll(fds.data(), fds.size(), opt.timeout > 0 ? std::min(250, std::max(10, static_cast<int>(opt.timeout * 250))) : 250);
       for (size_t k = 1; k < fds.size(); ++k) {
         if (!(fds[k].revents & (POLLIN | POLLHUP | POLLERR))) continue;
         Slot& s = *of[k - 1];

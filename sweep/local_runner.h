@@ -12,6 +12,8 @@
 //   folder, a run folder without a complete summary) is removed and redone.
 // - A run that fails (exit 2, 3, 4, 1, or killed by a signal) is recorded in
 //   status/<id>.json with its exit code and stderr, and the sweep goes on.
+// - A run past RunOptions::timeout is stopped (SIGTERM, then SIGKILL) and
+//   recorded as failed.
 // - SIGINT or SIGTERM: no new run starts; the running ones get SIGINT, their
 //   partial output is removed, everything finished is kept, and the next
 //   `fathom sweep run` resumes.
@@ -36,6 +38,12 @@ struct RunOptions {
   RunFunction run;
   // Arguments added to every run's (`fathom run`'s), e.g. {"--plugin-timeout", "2"}.
   std::vector<std::string> run_args;
+  // Wall seconds a run may take, 0 = no limit. Then its worker gets SIGTERM (the
+  // run stops at the end of its step, summary "interrupted", and the worker goes
+  // on); if the run has not ended kTimeoutGrace seconds later, SIGKILL (the
+  // worker ends). Either way the run is recorded as failed, its message first
+  // saying it timed out.
+  double timeout = 0.0;
 };
 
 struct RunReport {
@@ -47,6 +55,8 @@ struct RunReport {
   bool interrupted = false;
   double wall_seconds = 0.0;
 };
+
+constexpr double kTimeoutGrace = 2.0;  // s from SIGTERM to SIGKILL for a run past RunOptions::timeout
 
 RunReport RunLocally(const std::string& dir, const Plan& plan, const RunOptions& options);
 

@@ -84,7 +84,7 @@ bool IsFinished(const std::string& dir, const std::string& id) {
 
 
 RunStatus RecordRun(const std::string& dir, const std::string& id, int exit_code, int signal, double wall_seconds,
-                    int worker_pid) {
+                    int worker_pid, const std::string& note) {
   RunStatus s;
   s.present = true;
   s.wall_seconds = wall_seconds;
@@ -93,6 +93,7 @@ RunStatus RecordRun(const std::string& dir, const std::string& id, int exit_code
   s.worker_pid = worker_pid;
   s.message = Message(ReadText(StatusLogPath(dir, id)));
   if (s.signal && s.message.empty()) s.message = std::string("killed by signal ") + strsignal(s.signal);
+  if (!note.empty()) s.message = note + (s.message.empty() ? "" : "\n" + s.message);
   const fs::path final_dir = RunDir(dir, id), partial = PartialDir(dir, id);
   RemoveOurs(final_dir);
   std::error_code ec;

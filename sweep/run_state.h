@@ -42,8 +42,9 @@ bool IsFinished(const std::string& dir, const std::string& id);
 // removed. `signal` 0 for a run that exited with `exit_code`. Called by the
 // worker that ran it, or by the sweep when the worker died (sweep/worker.h).
 // Throws InputError / OutputError when a rename or write fails.
+// `note`, when given, is the message's first line (e.g. that the sweep stopped the run).
 RunStatus RecordRun(const std::string& dir, const std::string& id, int exit_code, int signal, double wall_seconds,
-                    int worker_pid);
+                    int worker_pid, const std::string& note = "");
 
 // Removes what a run that was stopped with the sweep left: runs/<id>.partial
 // and status/<id>.log (fathom wrote both). Throws InputError.

@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cstring>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -18,6 +19,7 @@
 
 #include "support/world_fixture.h"
 #include "sweep/csv_table.h"
+#include "sweep/local_runner.h"
 #include "sweep/stats.h"
 
 namespace fathom::sweep {
@@ -429,6 +431,64 @@ TEST(SweepRun, CrashingRunsEndOnlyTheirWorker) {
     EXPECT_EQ(Summary(plan2 + "/runs/" + id + "/summary.json"), Summary(plan + "/runs/" + id + "/summary.json")) << id;
   }
   EXPECT_GE(workers.size(), 5u);  // every crash took its worker with it
+  fs::remove_all(d);
+}
+
+// --timeout: a run past it gets SIGTERM and stops at the end of its step (its
+// worker goes on); one that does not stop (a plugin that never returns) gets
+// SIGKILL kTimeoutGrace s later (its worker ends). Both are recorded as failed,
+// the message saying so first.
+TEST(SweepRun, RunsPastTheTimeoutAreStopped) {
+  const std::string d = fathom::testing::TempDir("fathom_sweep");
+  std::string world = ReadFile(kWorld);
+  world = Replace(world, "../../models/", std::string(FATHOM_SOURCE_DIR) + "/models/");
+  const std::string mb = std::string(FATHOM_TEST_PLUGIN_DIR) + "/fathom_test_misbehave.so";
+  world = Replace(world, "<plugin file=\"restoring\"/>",
+                  "<plugin file=\"restoring\"/>\n    <plugin file=\"" + mb +
+                      "\" name=\"mb\" mode=\"sleep\" seconds=\"3\" at=\"0.5\"/>");
+  std::ofstream(d + "/slow.world") << world;
+  std::ofstream(d + "/slow.sweep") << R"(<sweep name="slow" world=")" + d + R"(/slow.world">
+  <parameter path="vehicle[rov].plugin[mb].mode" values="sleep hang"/>
+  <parameter path="vehicle[rov].plugin[mb].at" values="0.5 2"/>
+</sweep>
+)";
+  const std::string plan = d + "/plan";
+  ASSERT_EQ(Fathom("sweep plan " + d + "/slow.sweep --out " + plan).code, 0);
+  EXPECT_EQ(Fathom("sweep run " + plan + " --timeout x").err,
+            "fathom: error: option --timeout: expected a number in [0, 1e+09], got 'x'\n");
+  const auto t0 = std::chrono::steady_clock::now();
+  const Result r = Fathom("sweep run " + plan + " -j 1 --timeout 1");
+  const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_EQ(r.code, 5) << r.err;
+  EXPECT_NE(r.err.find("[sweep] slow: 4 runs: 2 ok, 2 failed, 0 already done"), std::string::npos) << r.err;
+  const std::string note = "fathom sweep: the run timed out: stopped after 1 s of wall time (--timeout)";
+  // 0000: the plugin sleeps 3 s; SIGTERM at 1 s ends the sleep and the run stops after that step.
+  nlohmann::json st = Status(plan, "0000");
+  EXPECT_EQ(st["exit_code"], 128 + SIGTERM);
+  EXPECT_EQ(st["signal"], 0);
+  const std::string m0 = st["message"];
+  EXPECT_EQ(m0.substr(0, m0.find('\n')), note) << m0;
+  EXPECT_NE(m0.find("interrupted by SIGTERM at t=0.5"), std::string::npos) << m0;
+  EXPECT_NE(r.err.find("[sweep] run 0000 failed (exit 143): " + note), std::string::npos) << r.err;
+  std::ifstream in(plan + "/runs/0000/summary.json");
+  EXPECT_EQ(nlohmann::json::parse(in)["status"], "interrupted");
+  EXPECT_GE(st["wall_seconds"].get<double>(), 1.0);
+  EXPECT_LT(st["wall_seconds"].get<double>(), 2.9);  // not the plugin's whole 3 s
+  // 0001 ran in the same worker, 0002 (hang) took it down with SIGKILL, 0003 in a new one.
+  EXPECT_EQ(Status(plan, "0001")["exit_code"], 0);
+  EXPECT_EQ(Status(plan, "0001")["worker_pid"], st["worker_pid"]);
+  st = Status(plan, "0002");
+  EXPECT_EQ(st["exit_code"], 128 + SIGKILL);
+  EXPECT_EQ(st["signal"], SIGKILL);
+  EXPECT_EQ(st["message"], note + "\nkilled by signal " + strsignal(SIGKILL));
+  EXPECT_GE(st["wall_seconds"].get<double>(), 1.0 + kTimeoutGrace);
+  EXPECT_FALSE(fs::exists(plan + "/runs/0002/summary.json"));  // killed: no summary, so the next sweep run redoes it
+  EXPECT_EQ(Status(plan, "0003")["exit_code"], 0);
+  EXPECT_NE(Status(plan, "0003")["worker_pid"], st["worker_pid"]);
+  EXPECT_LT(took, 30.0);  // a bound on a hang, not a speed assertion
+  const Result again = Fathom("sweep run " + plan + " -j 1 --timeout 1 --quiet");
+  EXPECT_EQ(again.code, 5);
+  EXPECT_EQ(Status(plan, "0002")["exit_code"], 128 + SIGKILL);  // redone, killed again
   fs::remove_all(d);
 }
 
