@@ -349,28 +349,34 @@ TEST(SweepRun, OneWorkerRunsManyRunsExactlyAsFathomRun) {
   fs::remove_all(d);
 }
 
+// Plans, in `d`/plan, a sweep over the shared test world with the misbehaving
+// test plugin (tests/sim/plugins/misbehave.cc) added as "mb" with
+// `attributes`: its mode over `modes`, each at t = 0.5 s and at t = 2 s (after
+// the end, 1 s: those runs end well). Returns the plan folder.
+std::string PlanMisbehaving(const std::string& d, const std::string& attributes, const std::string& modes) {
+  std::string world = Replace(ReadFile(kWorld), "../../models/", std::string(FATHOM_SOURCE_DIR) + "/models/");
+  const std::string mb = std::string(FATHOM_TEST_PLUGIN_DIR) + "/fathom_test_misbehave.so";
+  world = Replace(world, "<plugin file=\"restoring\"/>",
+                  "<plugin file=\"restoring\"/>\n    <plugin file=\"" + mb + "\" name=\"mb\" " + attributes + "/>");
+  std::ofstream(d + "/mb.world") << world;
+  std::ofstream(d + "/mb.sweep") << R"(<sweep name="mb" world=")" + d + R"(/mb.world">
+  <parameter path="vehicle[rov].plugin[mb].mode" values=")" + modes + R"("/>
+  <parameter path="vehicle[rov].plugin[mb].at" values="0.5 2"/>
+</sweep>
+)";
+  EXPECT_EQ(Fathom("sweep plan " + d + "/mb.sweep --out " + d + "/plan").code, 0);
+  return d + "/plan";
+}
+
 // A run that crashes, aborts, calls exit() or hangs past --plugin-timeout ends
 // only its worker: it is recorded as failed with its exit code and message,
 // a new worker takes the slot, and the runs after it are exactly fathom run's.
 TEST(SweepRun, CrashingRunsEndOnlyTheirWorker) {
   const std::string d = fathom::testing::TempDir("fathom_sweep");
-  std::string world = ReadFile(kWorld);
-  world = Replace(world, "../../models/", std::string(FATHOM_SOURCE_DIR) + "/models/");
-  const std::string mb = std::string(FATHOM_TEST_PLUGIN_DIR) + "/fathom_test_misbehave.so";
-  world = Replace(world, "<plugin file=\"restoring\"/>",
-                  "<plugin file=\"restoring\"/>\n    <plugin file=\"" + mb + "\" name=\"mb\" mode=\"segfault\" at=\"0.5\"/>");
-  std::ofstream(d + "/crash.world") << world;
-  // at = 2 is after the end (1 s): those runs end well.
-  std::ofstream(d + "/crash.sweep") << R"(<sweep name="crash" world=")" + d + R"(/crash.world">
-  <parameter path="vehicle[rov].plugin[mb].mode" values="segfault abort hang exit"/>
-  <parameter path="vehicle[rov].plugin[mb].at" values="0.5 2"/>
-</sweep>
-)";
-  const std::string plan = d + "/plan";
-  ASSERT_EQ(Fathom("sweep plan " + d + "/crash.sweep --out " + plan).code, 0);
+  const std::string plan = PlanMisbehaving(d, "mode=\"segfault\" at=\"0.5\"", "segfault abort hang exit");
   const Result r = Fathom("sweep run " + plan + " -j 1 --plugin-timeout 0.3");
   EXPECT_EQ(r.code, 5) << r.err;
-  EXPECT_NE(r.err.find("[sweep] crash: 8 runs: 4 ok, 4 failed, 0 already done, in "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("[sweep] mb: 8 runs: 4 ok, 4 failed, 0 already done, in "), std::string::npos) << r.err;
   const CsvTable t = ReadCsv(plan + "/plan.csv");
   ASSERT_EQ(t.rows.size(), 8u);
   const std::string kMb = "plugin 'mb' (test_misbehave) of vehicle 'rov' ";
@@ -402,7 +408,7 @@ TEST(SweepRun, CrashingRunsEndOnlyTheirWorker) {
     EXPECT_EQ(st["exit_code"], 0);
     EXPECT_EQ(sum["status"], "ok");
     const std::string ref = d + "/ref" + id;
-    const Result rr = Fathom("run " + d + "/crash.world --out " + ref + " --quiet --set 'vehicle[rov].plugin[mb].mode=" +
+    const Result rr = Fathom("run " + d + "/mb.world --out " + ref + " --quiet --set 'vehicle[rov].plugin[mb].mode=" +
                              row[2] + "' --set 'vehicle[rov].plugin[mb].at=2'");
     ASSERT_EQ(rr.code, 0) << rr.err;
     EXPECT_EQ(ReadFile(run + "/rov.csv"), ReadFile(ref + "/rov.csv"));
@@ -417,7 +423,7 @@ TEST(SweepRun, CrashingRunsEndOnlyTheirWorker) {
   // Two slots at once, crashes in both: the same results, and a crash in one
   // slot leaves the other's run alone.
   const std::string plan2 = d + "/plan2";
-  ASSERT_EQ(Fathom("sweep plan " + d + "/crash.sweep --out " + plan2).code, 0);
+  ASSERT_EQ(Fathom("sweep plan " + d + "/mb.sweep --out " + plan2).code, 0);
   const Result r2 = Fathom("sweep run " + plan2 + " -j 2 --plugin-timeout 0.3 --quiet");
   EXPECT_EQ(r2.code, 5) << r2.err;
   std::set<int> workers;
@@ -440,27 +446,14 @@ TEST(SweepRun, CrashingRunsEndOnlyTheirWorker) {
 // the message saying so first.
 TEST(SweepRun, RunsPastTheTimeoutAreStopped) {
   const std::string d = fathom::testing::TempDir("fathom_sweep");
-  std::string world = ReadFile(kWorld);
-  world = Replace(world, "../../models/", std::string(FATHOM_SOURCE_DIR) + "/models/");
-  const std::string mb = std::string(FATHOM_TEST_PLUGIN_DIR) + "/fathom_test_misbehave.so";
-  world = Replace(world, "<plugin file=\"restoring\"/>",
-                  "<plugin file=\"restoring\"/>\n    <plugin file=\"" + mb +
-                      "\" name=\"mb\" mode=\"sleep\" seconds=\"3\" at=\"0.5\"/>");
-  std::ofstream(d + "/slow.world") << world;
-  std::ofstream(d + "/slow.sweep") << R"(<sweep name="slow" world=")" + d + R"(/slow.world">
-  <parameter path="vehicle[rov].plugin[mb].mode" values="sleep hang"/>
-  <parameter path="vehicle[rov].plugin[mb].at" values="0.5 2"/>
-</sweep>
-)";
-  const std::string plan = d + "/plan";
-  ASSERT_EQ(Fathom("sweep plan " + d + "/slow.sweep --out " + plan).code, 0);
+  const std::string plan = PlanMisbehaving(d, "mode=\"sleep\" seconds=\"3\" at=\"0.5\"", "sleep hang");
   EXPECT_EQ(Fathom("sweep run " + plan + " --timeout x").err,
             "fathom: error: option --timeout: expected a number in [0, 1e+09], got 'x'\n");
   const auto t0 = std::chrono::steady_clock::now();
   const Result r = Fathom("sweep run " + plan + " -j 1 --timeout 1");
   const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   EXPECT_EQ(r.code, 5) << r.err;
-  EXPECT_NE(r.err.find("[sweep] slow: 4 runs: 2 ok, 2 failed, 0 already done"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("[sweep] mb: 4 runs: 2 ok, 2 failed, 0 already done"), std::string::npos) << r.err;
   const std::string note = "fathom sweep: the run timed out: stopped after 1 s of wall time (--timeout)";
   // 0000: the plugin sleeps 3 s; SIGTERM at 1 s ends the sleep and the run stops after that step.
   nlohmann::json st = Status(plan, "0000");
