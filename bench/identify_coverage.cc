@@ -15,6 +15,8 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <algorithm>
+#include <vector>
 #include <filesystem>
 #include <string>
 
@@ -53,7 +55,8 @@ int main(int argc, char** argv) {
   const foreign_log::Truth truth;
   const fs::path dir = fs::temp_directory_path() / ("identify_coverage_" + std::to_string(::getpid()));
   fs::create_directories(dir);
-  int covered = 0, counted = 0, total_free = 0;
+  int covered = 0, counted = 0, total_free = 0, covered_stat = 0;
+  std::vector<double> width, width_stat;  // interval width / |truth|, with and without the step error
   double z2 = 0.0, seconds = 0.0, worst_seconds = 0.0;
   for (int seed = first; seed < first + seeds; ++seed) {
     foreign_log::Options o;
@@ -94,6 +97,13 @@ int main(int argc, char** argv) {
       if (well) {
         ++counted, ++n_seed;
         covered += in, c_seed += in;
+        // The same interval without the simulation's step error (sysid/error_model.h).
+        const double b = std::isfinite(p.numerical) ? p.numerical : 0.0;
+        const double se_stat = std::sqrt(std::max(0.0, p.std_error * p.std_error - b * b));
+        const double q = (p.hi - p.lo) / (2.0 * p.std_error);
+        covered_stat += std::fabs(p.value - t) <= q * se_stat;
+        width.push_back((p.hi - p.lo) / std::fabs(t));
+        width_stat.push_back(2.0 * q * se_stat / std::fabs(t));
         const double z = (p.value - t) / p.std_error;
         z2 += z * z;
       }
@@ -106,6 +116,20 @@ int main(int argc, char** argv) {
     fs::remove(csv);
   }
   fs::remove_all(dir);
+  auto median = [](std::vector<double> v) {
+    if (v.empty()) return 0.0;
+    std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+    return v[v.size() / 2];
+  };
+  auto mean = [](const std::vector<double>& v) {
+    double s = 0.0;
+    for (double x : v) s += x;
+    return v.empty() ? 0.0 : s / v.size();
+  };
+  std::printf("\ninterval width / |truth|: mean %.3g, median %.3g; without the step error (Richardson term): "
+              "mean %.3g, median %.3g, %d of %d covered (%.1f %%)\n",
+              mean(width), median(width), mean(width_stat), median(width_stat), covered_stat, counted,
+              counted ? 100.0 * covered_stat / counted : 0.0);
   std::printf("\n%s noise %g, %d seeds x %.0f s: %d of %d well-excited parameters covered (%.1f %%), RMS z %.2f, "
               "%d free; identify %.2f s mean, %.2f s max\n",
               structure.c_str(), noise, seeds, duration, covered, counted, counted ? 100.0 * covered / counted : 0.0,

@@ -89,8 +89,8 @@ Vec6<T> ModelRhs(Structure s, const RigidBody& rb, const T* theta, const Vec6<T>
     const T& v = nu[1];
     const T& r = nu[5];
     // Rigid body: a1 = (M_RB_sym nu)_xy.
-    const T a1x = T(rb.M_RB_sym(0, 0)) * u + T(rb.M_RB_sym(0, 1)) * v + T(rb.M_RB_sym(0, 5)) * r;
-    const T a1y = T(rb.M_RB_sym(1, 0)) * u + T(rb.M_RB_sym(1, 1)) * v + T(rb.M_RB_sym(1, 5)) * r;
+    const T a1x = rb.M_RB_sym(0, 0) * u + rb.M_RB_sym(0, 1) * v + rb.M_RB_sym(0, 5) * r;
+    const T a1y = rb.M_RB_sym(1, 0) * u + rb.M_RB_sym(1, 1) * v + rb.M_RB_sym(1, 5) * r;
     rhs[0] += r * a1y;
     rhs[1] -= r * a1x;
     rhs[5] -= u * a1y - v * a1x;
@@ -237,15 +237,16 @@ template <typename T>
 void Rk4Step(Structure s, const RigidBody& rb, const T* theta, const double* tau_a, const double* tau_mid,
              const double* tau_b, const bool* modelled, double h, T* x, const double* rb_a = nullptr,
              const double* rb_mid = nullptr, const double* rb_b = nullptr, const MassSolver<T>* mass = nullptr) {
+  // Constants multiply as doubles (a jet times T(c) would be a full jet product).
   T k1[8], k2[8], k3[8], k4[8], y[8];
   StateDerivative<T>(s, rb, theta, x, tau_a, modelled, k1, rb_a, mass);
-  for (int i = 0; i < 8; ++i) y[i] = x[i] + T(0.5 * h) * k1[i];
+  for (int i = 0; i < 8; ++i) y[i] = x[i] + (0.5 * h) * k1[i];
   StateDerivative<T>(s, rb, theta, y, tau_mid, modelled, k2, rb_mid, mass);
-  for (int i = 0; i < 8; ++i) y[i] = x[i] + T(0.5 * h) * k2[i];
+  for (int i = 0; i < 8; ++i) y[i] = x[i] + (0.5 * h) * k2[i];
   StateDerivative<T>(s, rb, theta, y, tau_mid, modelled, k3, rb_mid, mass);
-  for (int i = 0; i < 8; ++i) y[i] = x[i] + T(h) * k3[i];
+  for (int i = 0; i < 8; ++i) y[i] = x[i] + h * k3[i];
   StateDerivative<T>(s, rb, theta, y, tau_b, modelled, k4, rb_b, mass);
-  for (int i = 0; i < 8; ++i) x[i] += T(h / 6.0) * (k1[i] + T(2) * k2[i] + T(2) * k3[i] + k4[i]);
+  for (int i = 0; i < 8; ++i) x[i] += (h / 6.0) * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
 }
 
 // The same with the wrench linear from tau_a to tau_b over the step (tau_a ==

@@ -123,7 +123,19 @@ EquationErrorResult EquationErrorEstimate(const FitProblem& p, const Theta& base
         samples[k].nu[i] = samples[k].nu_dot[i] = 0.0;
     }
   }
-  for (double& s : scale) s = std::max(std::sqrt(s / std::max<size_t>(p.fit_end, 1)), 1e-6);
+  // A row's scale: the RMS of its wrench, or of its rigid-body inertial term
+  // m_ii nu_dot_i when that is larger (a row driven only through the coupling
+  // or the restoring moment, e.g. roll and pitch with tau_K = tau_M = 0, whose
+  // imbalance the wrench does not measure: scaled by 1e-6 its residuals all sat
+  // in the Huber loss's linear part, and the fit took its 50 iterations).
+  std::array<double, 6> inertial{};
+  for (size_t k = 0; k < p.fit_end; ++k)
+    for (int i = 0; i < 6; ++i) {
+      const double f = p.prior->rb.M_RB(i, i) * samples[k].nu_dot[i];
+      inertial[i] += f * f;
+    }
+  for (int i = 0; i < 6; ++i)
+    scale[i] = std::max(std::sqrt(std::max(scale[i], inertial[i]) / std::max<size_t>(p.fit_end, 1)), 1e-6);
 
   std::vector<double> x(p.free.size());
   // A generic start, not the prior: the problem is linear in theta, so the
@@ -185,6 +197,7 @@ EquationErrorResult EquationErrorEstimate(const FitProblem& p, const Theta& base
   options.max_num_iterations = 50;
   options.num_threads = 1;
   options.logging_type = ceres::SILENT;
+  options.max_num_line_search_step_size_iterations = 0;  // as in output_error.cc: one Jacobian per step
   ceres::Solver::Summary summary;
   ceres::Solve(options, &problem, &summary);
   result.iterations = static_cast<int>(summary.iterations.size()) - 1;

@@ -72,10 +72,13 @@ ThetaCovariance EstimateCovariance(const std::vector<WindowJacobian>& windows, c
   const Eigen::Index n = static_cast<Eigen::Index>(cols.size());
   out.classic = out.robust = out.used = Eigen::MatrixXd::Constant(n_all, n_all, NAN);
   out.inflation = Eigen::VectorXd::Constant(n_all, NAN);
+  out.numerical = Eigen::VectorXd::Constant(n_all, NAN);
   if (n == 0 || windows.empty()) return out;
   Eigen::MatrixXd H = Eigen::MatrixXd::Zero(n, n);
   std::vector<Eigen::VectorXd> g;
   std::vector<Eigen::MatrixXd> Hw;
+  Eigen::VectorXd gn = Eigen::VectorXd::Zero(n);  // sum_w At_w' delta_w
+  bool have_numerical = true;
   double ss = 0.0;
   double rows = 0.0, states = 0.0;
   for (const WindowJacobian& w : windows) {
@@ -89,6 +92,8 @@ ThetaCovariance EstimateCovariance(const std::vector<WindowJacobian>& windows, c
     Hw.push_back(A.transpose() * A);
     H.noalias() += Hw.back();
     g.push_back(A.transpose() * w.r);
+    if (w.numerical.size() == w.r.size()) gn.noalias() += A.transpose() * w.numerical;
+    else have_numerical = false;
     ss += w.r.squaredNorm();
     rows += static_cast<double>(w.r.size());
     states += static_cast<double>(w.B.cols());
@@ -122,10 +127,14 @@ ThetaCovariance EstimateCovariance(const std::vector<WindowJacobian>& windows, c
   // between channels); with white residuals the two agree up to the
   // sandwich's scatter. Correlated residuals: the sandwich's correlations and
   // t(G-1) intervals.
+  // The step error of the estimate (Richardson, RK4: 16/15 of the half-step shift).
+  Eigen::VectorXd b = Eigen::VectorXd::Zero(n);
+  if (have_numerical) b = (16.0 / 15.0) * (Hinv * gn).cwiseAbs();
+  if (!b.allFinite()) b.setZero();
   Eigen::MatrixXd used = classic;
   {
     Eigen::VectorXd sd(n);
-    for (Eigen::Index i = 0; i < n; ++i) sd[i] = std::sqrt(std::max(robust(i, i), classic(i, i)));
+    for (Eigen::Index i = 0; i < n; ++i) sd[i] = std::sqrt(std::max(robust(i, i), classic(i, i)) + b[i] * b[i]);
     for (Eigen::Index i = 0; i < n; ++i)
       for (Eigen::Index j = 0; j < n; ++j) {
         const double rij = robust(i, j) / std::sqrt(robust(i, i) * robust(j, j));
@@ -142,6 +151,7 @@ ThetaCovariance EstimateCovariance(const std::vector<WindowJacobian>& windows, c
   }
   for (Eigen::Index a = 0; a < n; ++a) {
     out.inflation[cols[a]] = std::sqrt(robust(a, a) / classic(a, a));
+    if (have_numerical) out.numerical[cols[a]] = b[a];
     for (Eigen::Index b = 0; b < n; ++b) {
       out.classic(cols[a], cols[b]) = classic(a, b);
       out.robust(cols[a], cols[b]) = robust(a, b);

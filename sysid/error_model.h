@@ -32,6 +32,20 @@
 // with the classic correlations and normal intervals, otherwise ("widened")
 // with the sandwich's correlations and Student's t with G - 1 degrees of
 // freedom (the sandwich is estimated from G windows).
+//
+// Numerical error of the simulation (what no residual-based error model sees:
+// on a noise-free log the step error of the model's own RK4 is a smooth,
+// deterministic signal that the estimate partly absorbs as a bias, with
+// residuals far below it). Richardson: with delta_w = (x_{h/2} - x_h) / sigma
+// the change of window w's simulated outputs when every RK4 step is halved
+// (same theta and window state), the fit with the halved step would move theta
+// by -H^-1 sum_w At_w' delta_w (one Gauss-Newton step, window states projected
+// out as above); RK4's error is O(h^4), so the step error of the estimate is
+//   b = 16/15 H^-1 sum_w At_w' delta_w
+// (Richardson 1911; Hairer, Norsett & Wanner 1993, II.4). |b_i| is added to
+// the standard error in quadrature, sqrt(se_i^2 + b_i^2) (a systematic
+// error of known size, not corrected: GUM 2008 F.2.4.5); the correlations stay
+// the statistical ones. On noisy logs b is orders below se and changes nothing.
 #ifndef FATHOM_SYSID_ERROR_MODEL_H_
 #define FATHOM_SYSID_ERROR_MODEL_H_
 
@@ -47,6 +61,7 @@ struct WindowJacobian {
   Eigen::VectorXd r;
   Eigen::MatrixXd A, B;
   bool follows_previous = false;  // starts where the previous window ends (same segment)
+  Eigen::VectorXd numerical;      // delta_w (same layout as r), empty: not estimated
 };
 
 struct Whiteness {
@@ -66,6 +81,7 @@ struct ThetaCovariance {
   int clusters = 0;              // G
   double quantile = 1.96;        // of the 95 % interval
   Eigen::VectorXd inflation;     // sqrt(robust_ii / classic_ii)
+  Eigen::VectorXd numerical;     // |b_i|, the step error of the estimate (in `used`; NaN: not estimated)
 };
 // `active`: columns of A that take part (parameters pinned at a bound do not).
 ThetaCovariance EstimateCovariance(const std::vector<WindowJacobian>& windows, const std::vector<bool>& active,

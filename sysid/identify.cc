@@ -297,7 +297,7 @@ IdentifyResult Identify(const LogData& log, const ModelPrior& prior, const Ident
   for (size_t k = 0; k < nf; ++k) pos[p.free[k]] = static_cast<int>(k);
   Eigen::MatrixXd cov = Eigen::MatrixXd::Constant(nf, nf, 0.0);
   std::vector<bool> have_cov(nf, false), pinned(nf, false);
-  std::vector<double> quantile(nf, 1.96), inflation(nf, NAN);
+  std::vector<double> quantile(nf, 1.96), inflation(nf, NAN), numerical(nf, NAN);
   res.covariance_ok = true;
   res.interval_quantile = 1.96;
   for (const Group& G : groups) {
@@ -312,6 +312,7 @@ IdentifyResult Identify(const LogData& log, const ModelPrior& prior, const Ident
       if (!C.ok || pinned[ka]) continue;
       have_cov[ka] = true;
       inflation[ka] = C.inflation[a];
+      numerical[ka] = C.numerical[a];
       for (size_t b = 0; b < G.p.free.size(); ++b) cov(ka, pos[G.p.free[b]]) = C.used(a, b);
     }
     bool any = false;
@@ -362,6 +363,7 @@ IdentifyResult Identify(const LogData& log, const ModelPrior& prior, const Ident
     } else {
       r.std_error = std::sqrt(std::max(0.0, cov(k, k)));
       r.inflation = inflation[k];
+      r.numerical = numerical[k];
       r.lo = r.value - quantile[k] * r.std_error;
       r.hi = r.value + quantile[k] * r.std_error;
       const double scale = std::fabs(r.value);

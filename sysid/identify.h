@@ -77,6 +77,7 @@ struct ParamResult {
   bool well_determined = false;  // see step 5
   bool pinned = false;           // at one of its bounds
   double inflation = NAN;        // robust / classic standard error
+  double numerical = NAN;        // step error of the simulation (Richardson), included in std_error
   std::string note;
 };
 

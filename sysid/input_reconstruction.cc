@@ -28,7 +28,7 @@ constexpr long kPoints = 12;  // Lagrange nodes (degree 11)
 
 }  // namespace
 
-InputTable::InputTable(const LogData& log, InputReconstruction r, double max_step) : r_(r) {
+InputTable::InputTable(const LogData& log, InputReconstruction r, double max_step, int refine) : r_(r) {
   const size_t n = log.t.size();
   offset_.assign(n, 0);
   // The segment of each sample: the sinc never reaches across a gap.
@@ -42,7 +42,7 @@ InputTable::InputTable(const LogData& log, InputReconstruction r, double max_ste
   for (size_t k = 0; k + 1 < n; ++k) {
     offset_[k] = total;
     const double dt = log.t[k + 1] - log.t[k];
-    const int sub = std::max(1, static_cast<int>(std::ceil(dt / max_step - 1e-9)));
+    const int sub = std::max(1, refine) * std::max(1, static_cast<int>(std::ceil(dt / max_step - 1e-9)));
     total += 2 * sub + 1;
   }
   if (n > 0) offset_[n - 1] = total;

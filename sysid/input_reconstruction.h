@@ -47,10 +47,13 @@ InputReconstruction ParseReconstruction(const std::string& s);
 // The wrench at the RK4 stage times of every sample interval [t_k, t_k+1]:
 // the interval has Substeps(k) sub-steps of equal length, and At(k, j) is the
 // wrench at t_k + j / (2 Substeps(k)) (t_k+1 - t_k), j = 0 .. 2 Substeps(k).
+// Substeps(k) = refine * ceil((t_k+1 - t_k) / max_step): refine = 2 halves
+// every step of the refine = 1 table exactly (the Richardson estimate of the
+// simulation's step error, sysid/error_model.h).
 class InputTable {
  public:
   InputTable() = default;
-  InputTable(const LogData& log, InputReconstruction r, double max_step);
+  InputTable(const LogData& log, InputReconstruction r, double max_step, int refine = 1);
   InputReconstruction reconstruction() const { return r_; }
   int Substeps(size_t k) const { return static_cast<int>((offset_[k + 1] - offset_[k]) / 2); }
   const double* At(size_t k, int j) const { return values_[offset_[k] + j].data(); }

@@ -337,6 +337,12 @@ OutputErrorResult OutputErrorFit(FitProblem* p, const Theta& start, const Output
   so.num_threads = options.threads;
   so.logging_type = ceres::SILENT;
   so.update_state_every_iteration = false;
+  // No projected line search after each trust-region step: with bounds Ceres
+  // runs one by default, and its gradient costs a second Jacobian (the whole
+  // jet simulation) per iteration. The step is still projected onto the
+  // bounds (ParameterBlock::Plus), and near the optimum the trust-region step
+  // is accepted as it is: the same minimum for half the Jacobians.
+  so.max_num_line_search_step_size_iterations = 0;
 
   // Pass 1: least squares with the data's noise estimate, with the first
   // candidate reconstruction.
@@ -455,6 +461,34 @@ OutputErrorResult OutputErrorFit(FitProblem* p, const Theta& start, const Output
           else if (col >= c0 && col < c0 + n_state) b.B(i, col - c0) = J.values[e];
         }
       row += m;
+    }
+    // The simulation's own step error: every window simulated again with
+    // each RK4 step halved (same theta and window state); the output change,
+    // scaled as the solver's residuals are (robust loss slope at the plain
+    // residual), is delta_w of sysid/error_model.h.
+    {
+      const InputTable* coarse = p->input;
+      const InputTable fine(L, coarse->reconstruction(), p->max_step, 2);
+      std::vector<std::array<double, 8>> xa, xb;
+      for (size_t w = 0; w < windows.size(); ++w) {
+        std::array<double, 8> s0{};
+        for (int i = 0, j = 0; i < 8; ++i)
+          if (p->modelled[i]) s0[i] = x0[w][j++];
+        p->input = coarse;
+        SimulateWindow(*p, result.theta, windows[w], s0, &xa);
+        p->input = &fine;
+        SimulateWindow(*p, result.theta, windows[w], s0, &xb);
+        Eigen::VectorXd& d = wj[w].numerical;
+        d.resize(wj[w].r.size());
+        for (size_t k = 0; k < xa.size(); ++k)
+          for (int ci = 0; ci < nc; ++ci) {
+            const int c = p->channels[ci];
+            const Eigen::Index idx = static_cast<Eigen::Index>(k) * nc + ci;
+            const ceres::Jet<double, 1> slope = loss.Apply(ceres::Jet<double, 1>(plain[w][idx], 0));
+            d[idx] = slope.v[0] * (xb[k][c] - xa[k][c]) / p->sigma[c];
+          }
+      }
+      p->input = coarse;
     }
     std::vector<bool> active(th.size());
     for (size_t k = 0; k < th.size(); ++k) active[k] = !result.pinned[k];

@@ -21,7 +21,11 @@
 // every third window, and the one with the lowest cost there is kept (pass 1
 // continues with it when it is not the first).
 // Error model and covariance: sysid/error_model.h (Ljung-Box per channel; the
-// classic or the window-HAC sandwich covariance, window states marginalised).
+// classic or the window-HAC sandwich covariance, window states marginalised;
+// the simulation's RK4 step error from every window simulated again with the
+// step halved, Richardson, added to the standard errors).
+// Ceres runs without its projected line search (one Jacobian per iteration,
+// not two; the steps are still projected onto the bounds).
 #ifndef FATHOM_SYSID_OUTPUT_ERROR_H_
 #define FATHOM_SYSID_OUTPUT_ERROR_H_
 

@@ -55,6 +55,7 @@ void WriteIdentifiedJson(const std::string& path, const IdentifyResult& r, const
     e["well_determined"] = p.well_determined;
     e["at_bound"] = p.pinned;
     e["std_error_inflation"] = Num(p.inflation);
+    e["numerical_error"] = Num(p.numerical);
     if (!p.note.empty()) e["note"] = p.note;
     params[p.name] = e;
   }

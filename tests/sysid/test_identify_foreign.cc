@@ -252,6 +252,40 @@ TEST(ErrorModel, SandwichWidensForCorrelatedResidualsOnly) {
   }
 }
 
+TEST(ErrorModel, StepErrorIsTheHalfStepShiftOfTheEstimateTimes16Over15) {
+  // Two parameters (a slope and a sinusoid) and a free offset per window (its
+  // state). delta = 0.003 * slope + 0.5: the halved step would move the first
+  // parameter by -0.003 and the offset by -0.5 (the window state, projected
+  // out), the second not at all; RK4's Richardson factor 16/15.
+  std::mt19937_64 rng(4);
+  std::normal_distribution<double> n01;
+  std::vector<WindowJacobian> wj(12);
+  for (size_t w = 0; w < wj.size(); ++w) {
+    WindowJacobian& j = wj[w];
+    j.A.resize(100, 2);
+    j.B = Eigen::MatrixXd::Ones(100, 1);
+    j.r.resize(100);
+    j.numerical.resize(100);
+    for (int k = 0; k < 100; ++k) {
+      j.A(k, 0) = k / 100.0;
+      j.A(k, 1) = std::sin(0.3 * k + static_cast<double>(w));
+      j.r[k] = 1e-3 * n01(rng);
+      j.numerical[k] = 0.003 * j.A(k, 0) + 0.5;
+    }
+  }
+  const ThetaCovariance c = EstimateCovariance(wj, {true, true}, true);
+  ASSERT_TRUE(c.ok);
+  EXPECT_NEAR(c.numerical[0], 16.0 / 15.0 * 0.003, 1e-12);
+  EXPECT_NEAR(c.numerical[1], 0.0, 1e-12);
+  for (int i = 0; i < 2; ++i)
+    EXPECT_NEAR(c.used(i, i), std::max(c.classic(i, i), c.robust(i, i)) + c.numerical[i] * c.numerical[i], 1e-15);
+  // Without delta: not estimated (NaN), nothing added.
+  for (auto& j : wj) j.numerical.resize(0);
+  const ThetaCovariance d = EstimateCovariance(wj, {true, true}, true);
+  EXPECT_TRUE(std::isnan(d.numerical[0]));
+  EXPECT_DOUBLE_EQ(d.used(0, 0), std::max(d.classic(0, 0), d.robust(0, 0)));
+}
+
 // --- identification of foreign logs -----------------------------------------
 
 struct Coverage {
@@ -308,13 +342,45 @@ TEST(IdentifyForeign, Fossen6HeaveCleanAndNoisyCoverage) {
   std::cout << "[coverage] fossen6 clean " << clean.covered << "/" << clean.counted << ", noisy " << noisy.covered
             << "/" << noisy.counted << "\n";
   EXPECT_GE(clean.counted, 30);
-  // Clean: the estimates are within 2e-3 (asserted above, measured 3e-7) but
-  // what is left is the deterministic numerical error of the simulation
-  // (RK4 at 20 ms, the 10-digit CSV), which no error model of the residuals
-  // can cover: 77 % over 5 seeds of 180 s (docs/sysid.md).
-  EXPECT_GE(clean.covered, 0.7 * clean.counted);
+  // Clean: what is left of the error is the simulation's own RK4 step error
+  // (a bias no residual-based error model sees); the intervals include its
+  // Richardson estimate (sysid/error_model.h). Without it 77 % over 5 seeds
+  // of 180 s, with it 100 % (docs/sysid.md).
+  EXPECT_GE(clean.covered, 0.9 * clean.counted);
   EXPECT_GE(noisy.counted, 24);
   EXPECT_GE(noisy.covered, 0.9 * noisy.counted);
+}
+
+TEST(IdentifyForeign, StepErrorPredictsTheRefitWithHalfTheStep) {
+  // The Richardson term is a linearised prediction: the clean fossen6 fit
+  // refitted with --max-step halved must move each estimate by what the
+  // first fit's numerical error says (b = 16/15 |theta_h - theta_h/2|;
+  // measured: equal to 3 digits), and the error against the truth must be
+  // that step error (measured within 25 %; what is left is the statistical
+  // part, the bandlimited reconstruction and the 10-digit CSV).
+  const foreign_log::Truth T;
+  const Fit a = IdentifyForeign(Heave(3, 0.0), Structure::kFossen6);
+  IdentifyOptions half;
+  half.max_step = IdentifyOptions().max_step / 2;
+  const Fit b = IdentifyForeign(Heave(3, 0.0), Structure::kFossen6, half);
+  ASSERT_EQ(a.r.params.size(), b.r.params.size());
+  int checked = 0;
+  for (size_t i = 0; i < a.r.params.size(); ++i) {
+    const ParamResult& p = a.r.params[i];
+    if (!p.free || !p.identifiable || p.pinned) continue;
+    ASSERT_TRUE(std::isfinite(p.numerical)) << p.name;
+    const double shift = 16.0 / 15.0 * std::fabs(p.value - b.r.params[i].value);
+    const double err = std::fabs(p.value - T.Theta(p.index));
+    // The statistical part of the standard error (the rest is the step error).
+    const double stat = std::sqrt(std::max(0.0, p.std_error * p.std_error - p.numerical * p.numerical));
+    EXPECT_GT(p.numerical, 0.0) << p.name;
+    EXPECT_NEAR(p.numerical, shift, 0.05 * shift + 1e-3 * stat) << p.name;
+    EXPECT_NEAR(err, p.numerical, 0.25 * p.numerical + 0.1 * stat) << p.name;
+    // Against the values: step error 1e-8 .. 1e-6 relative at 20 ms.
+    EXPECT_LT(p.numerical, 1e-5 * std::fabs(p.value)) << p.name;
+    ++checked;
+  }
+  EXPECT_EQ(checked, 18);
 }
 
 TEST(IdentifyForeign, HoldIsChosenForAHeldForceAndForcingIsReported) {
