@@ -62,6 +62,54 @@ bool InverseSpd(const Eigen::MatrixXd& H, Eigen::MatrixXd* inv) {
 
 }  // namespace
 
+namespace {
+
+// Window w's theta columns `cols` with its state projected out,
+// (I - B (B'B)^+ B') A.
+Eigen::MatrixXd ProjectState(const WindowJacobian& w, const std::vector<Eigen::Index>& cols) {
+  const Eigen::Index n = static_cast<Eigen::Index>(cols.size());
+  Eigen::MatrixXd A(w.A.rows(), n);
+  for (Eigen::Index k = 0; k < n; ++k) A.col(k) = w.A.col(cols[k]);
+  if (w.B.cols() > 0) {
+    const Eigen::MatrixXd BtB = w.B.transpose() * w.B;
+    const Eigen::MatrixXd BtA = w.B.transpose() * A;
+    A -= w.B * BtB.completeOrthogonalDecomposition().solve(BtA);
+  }
+  return A;
+}
+
+}  // namespace
+
+double LinearisedMinimumCost(const std::vector<WindowJacobian>& windows, const std::vector<bool>& active) {
+  std::vector<Eigen::Index> cols;
+  for (size_t i = 0; i < active.size(); ++i)
+    if (active[i]) cols.push_back(static_cast<Eigen::Index>(i));
+  const Eigen::Index n = static_cast<Eigen::Index>(cols.size());
+  Eigen::MatrixXd H = Eigen::MatrixXd::Zero(n, n);
+  Eigen::VectorXd g = Eigen::VectorXd::Zero(n);
+  double ss = 0.0;
+  for (const WindowJacobian& w : windows) {
+    // The window state's own least-squares step first: P r.
+    Eigen::VectorXd r = w.r;
+    if (w.B.cols() > 0) {
+      const Eigen::MatrixXd BtB = w.B.transpose() * w.B;
+      r -= w.B * BtB.completeOrthogonalDecomposition().solve(Eigen::VectorXd(w.B.transpose() * w.r));
+    }
+    ss += r.squaredNorm();
+    if (n == 0) continue;
+    const Eigen::MatrixXd A = ProjectState(w, cols);
+    H.noalias() += A.transpose() * A;
+    g.noalias() += A.transpose() * r;
+  }
+  if (!std::isfinite(ss) || !H.allFinite() || !g.allFinite()) return INFINITY;
+  double drop = 0.0;
+  if (n > 0) {
+    const Eigen::VectorXd step = H.completeOrthogonalDecomposition().solve(g);
+    if (step.allFinite()) drop = g.dot(step);
+  }
+  return 0.5 * std::max(0.0, ss - drop);
+}
+
 ThetaCovariance EstimateCovariance(const std::vector<WindowJacobian>& windows, const std::vector<bool>& active,
                                    bool residuals_white) {
   ThetaCovariance out;
@@ -82,13 +130,7 @@ ThetaCovariance EstimateCovariance(const std::vector<WindowJacobian>& windows, c
   double ss = 0.0;
   double rows = 0.0, states = 0.0;
   for (const WindowJacobian& w : windows) {
-    Eigen::MatrixXd A(w.A.rows(), n);
-    for (Eigen::Index k = 0; k < n; ++k) A.col(k) = w.A.col(cols[k]);
-    if (w.B.cols() > 0) {
-      const Eigen::MatrixXd BtB = w.B.transpose() * w.B;
-      const Eigen::MatrixXd BtA = w.B.transpose() * A;
-      A -= w.B * BtB.completeOrthogonalDecomposition().solve(BtA);
-    }
+    const Eigen::MatrixXd A = ProjectState(w, cols);
     Hw.push_back(A.transpose() * A);
     H.noalias() += Hw.back();
     g.push_back(A.transpose() * w.r);

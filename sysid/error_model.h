@@ -87,6 +87,14 @@ struct ThetaCovariance {
 ThetaCovariance EstimateCovariance(const std::vector<WindowJacobian>& windows, const std::vector<bool>& active,
                                    bool residuals_white);
 
+// The minimum of the linearised problem, 1/2 min |r + A dtheta + B_w dx_w|^2
+// over the `active` theta columns and every window's state (one Gauss-Newton
+// step, no bounds): 1/2 (sum_w |P_w r_w|^2 - g' H^-1 g), P_w the projection
+// off B_w, g = sum_w At_w' r_w. What a converged fit from this point would
+// reach on a nearly quadratic problem (the input reconstructions' comparison,
+// sysid/output_error.h).
+double LinearisedMinimumCost(const std::vector<WindowJacobian>& windows, const std::vector<bool>& active);
+
 }  // namespace fathom::sysid
 
 #endif  // FATHOM_SYSID_ERROR_MODEL_H_

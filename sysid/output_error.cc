@@ -328,6 +328,46 @@ OutputErrorResult OutputErrorFit(FitProblem* p, const Theta& start, const Output
     return out;
   };
 
+  // The residuals and Jacobian [A_w B_w] of the windows `list` of a problem
+  // built from them (build(): blocks in `ids`, in the order of `list`), for
+  // sysid/error_model.h.
+  const int nt = static_cast<int>(th.size());
+  const int nc = static_cast<int>(p->channels.size());
+  // Empty when the evaluation fails (a diverged simulation).
+  auto jacobians = [&](ceres::Problem* problem, const std::vector<size_t>& list) {
+    ceres::Problem::EvaluateOptions eo;
+    eo.num_threads = options.threads;
+    eo.residual_blocks = ids;
+    eo.parameter_blocks = {th.data()};
+    for (size_t w : list) eo.parameter_blocks.push_back(x0[w].data());
+    std::vector<double> r;
+    ceres::CRSMatrix J;
+    std::vector<WindowJacobian> wj;
+    if (!problem->Evaluate(eo, nullptr, &r, nullptr, &J) || J.rows.size() != r.size() + 1) return wj;
+    for (double v : r)
+      if (!std::isfinite(v)) return wj;
+    wj.resize(list.size());
+    int row = 0;
+    for (size_t l = 0; l < list.size(); ++l) {
+      const size_t w = list[l];
+      const int m = static_cast<int>((windows[w].end - windows[w].begin) * nc);
+      WindowJacobian& b = wj[l];
+      b.r = Eigen::Map<const Eigen::VectorXd>(r.data() + row, m);
+      b.A = Eigen::MatrixXd::Zero(m, nt);
+      b.B = Eigen::MatrixXd::Zero(m, n_state);
+      b.follows_previous = l > 0 && list[l - 1] + 1 == w && windows[w - 1].end == windows[w].begin;
+      const int c0 = nt + static_cast<int>(l) * n_state;
+      for (int i = 0; i < m; ++i)
+        for (int e = J.rows[row + i]; e < J.rows[row + i + 1]; ++e) {
+          const int col = J.cols[e];
+          if (col < nt) b.A(i, col) = J.values[e];
+          else if (col >= c0 && col < c0 + n_state) b.B(i, col - c0) = J.values[e];
+        }
+      row += m;
+    }
+    return wj;
+  };
+
   ceres::Solver::Options so;
   so.linear_solver_type = ceres::DENSE_SCHUR;
   so.max_num_iterations = options.max_iterations;
@@ -362,22 +402,31 @@ OutputErrorResult OutputErrorFit(FitProblem* p, const Theta& start, const Output
   const double cost0 = solve(false, 1, options.max_iterations);
   if (candidates.size() == 1) result.candidate_cost[0] = cost0;
   // The reconstruction that explains the data best: from pass 1's estimate,
-  // a few iterations with each other candidate (the problem is nearly
-  // quadratic there, so this is close to the candidate's own minimum).
+  // each candidate's minimum of the problem linearised there (one Jacobian
+  // each, sysid/error_model.h LinearisedMinimumCost; the problem is nearly
+  // quadratic there, and a few solver iterations reach the same cost to 1e-6
+  // for three times the Jacobians). Parameters at a bound stay there.
   size_t best = 0;
   if (candidates.size() > 1) {
     // Compared on every third window (at least three), each candidate
     // from the same start: what differs between them is the same everywhere.
     std::vector<size_t> subset;
     for (size_t w = 0; w < windows.size(); w += windows.size() >= 9 ? 3 : 1) subset.push_back(w);
-    const std::vector<double> first = buffer;
+    std::vector<bool> inside(th.size(), true);
+    for (size_t k = 0; k < th.size(); ++k) {
+      double lo, hi;
+      ParameterBounds(*p->prior, p->free[k], &lo, &hi);
+      for (double b : {lo, hi})
+        if (std::isfinite(b) && std::fabs(th[k] - b) <= 1e-9 * std::max(1.0, std::fabs(b))) inside[k] = false;
+    }
     for (size_t c = 0; c < candidates.size(); ++c) {
-      buffer = first;
       p->input = candidates[c];
-      result.candidate_cost[c] = solve(false, 1, 3, &subset);
+      ceres::Problem problem;
+      build(&problem, false, &subset);
+      const std::vector<WindowJacobian> wj = jacobians(&problem, subset);
+      result.candidate_cost[c] = wj.empty() ? INFINITY : LinearisedMinimumCost(wj, inside);
       if (result.candidate_cost[c] < result.candidate_cost[best]) best = c;
     }
-    buffer = first;
     p->input = candidates[best];
     if (best != 0) solve(false, 1, options.max_iterations);
   }
@@ -426,7 +475,6 @@ OutputErrorResult OutputErrorFit(FitProblem* p, const Theta& start, const Output
     eo.residual_blocks = ids;
     eo.parameter_blocks = {th.data()};
     for (const Block& b : x0) eo.parameter_blocks.push_back(b.data());
-    const int nc = static_cast<int>(p->channels.size());
     std::vector<double> r;
     loss.active = false;
     problem.Evaluate(eo, nullptr, &r, nullptr, nullptr);
@@ -441,26 +489,12 @@ OutputErrorResult OutputErrorFit(FitProblem* p, const Theta& start, const Output
     bool white = true;
     for (const Whiteness& wh : result.whiteness) white &= wh.white;
     loss.active = true;
-    ceres::CRSMatrix J;
-    problem.Evaluate(eo, nullptr, &r, nullptr, &J);
-    std::vector<WindowJacobian> wj(windows.size());
-    row = 0;
-    const int nt = static_cast<int>(th.size());
-    for (size_t w = 0; w < windows.size(); ++w) {
-      const int m = static_cast<int>((windows[w].end - windows[w].begin) * nc);
-      WindowJacobian& b = wj[w];
-      b.r = Eigen::Map<const Eigen::VectorXd>(r.data() + row, m);
-      b.A = Eigen::MatrixXd::Zero(m, nt);
-      b.B = Eigen::MatrixXd::Zero(m, n_state);
-      b.follows_previous = w > 0 && windows[w - 1].end == windows[w].begin;
-      const int c0 = nt + static_cast<int>(w) * n_state;
-      for (int i = 0; i < m; ++i)
-        for (int e = J.rows[row + i]; e < J.rows[row + i + 1]; ++e) {
-          const int col = J.cols[e];
-          if (col < nt) b.A(i, col) = J.values[e];
-          else if (col >= c0 && col < c0 + n_state) b.B(i, col - c0) = J.values[e];
-        }
-      row += m;
+    std::vector<size_t> all(windows.size());
+    for (size_t w = 0; w < all.size(); ++w) all[w] = w;
+    std::vector<WindowJacobian> wj = jacobians(&problem, all);
+    if (wj.empty()) {
+      result.failed = true;  // the simulation does not evaluate at the estimate
+      return result;
     }
     // The simulation's own step error: every window simulated again with
     // each RK4 step halved (same theta and window state); the output change,

@@ -153,12 +153,15 @@ void WriteReportMarkdown(const std::string& path, const IdentifyResult& r, const
   md << "**Verdict: " << r.verdict << "**\n\n";
   for (const std::string& w : r.warnings) md << "> warning: " << w << "\n\n";
 
-  md << "## Parameters\n\n| parameter | value | std error | 95 % interval | initial (equation error) | model file | unit | |\n"
-        "|---|---|---|---|---|---|---|---|\n";
+  md << "## Parameters\n\nstd error: the statistical standard error and the simulation's own step error "
+        "(RK4 at --max-step, Richardson: every window simulated again with the step halved) in quadrature; "
+        "the step error is also given on its own.\n\n"
+        "| parameter | value | std error | of it: step error | 95 % interval | initial (equation error) | model file | unit | |\n"
+        "|---|---|---|---|---|---|---|---|---|\n";
   // (std error "–": none, e.g. at a bound)
   for (const ParamResult& p : r.params) {
     md << "| " << p.name << (p.gz.empty() ? "" : " (" + p.gz + ")") << " | " << G(p.value, 6) << " | "
-       << G(p.std_error, 3) << " | " << (std::isfinite(p.lo) ? "[" + G(p.lo, 5) + ", " + G(p.hi, 5) + "]" : "–")
+       << G(p.std_error, 3) << " | " << G(p.numerical, 2) << " | " << (std::isfinite(p.lo) ? "[" + G(p.lo, 5) + ", " + G(p.hi, 5) + "]" : "–")
        << " | " << G(p.initial, 5) << " | " << G(p.prior, 5) << " | " << p.unit << " | "
        << (!p.free ? "held: " + p.note : p.identifiable ? p.note : "**" + p.note + "**") << " |\n";
   }
@@ -173,7 +176,7 @@ void WriteReportMarkdown(const std::string& path, const IdentifyResult& r, const
        << G(f.whiteness.p, 3) << (f.whiteness.white ? "" : " (correlated)") << " | " << G(f.whiteness.rho1, 3)
        << " | " << (f.adequate ? "yes" : "**no**") << " |\n";
   md << "\n## Input reconstruction\n\nThe final model replayed with each reconstruction of the wrench between "
-        "samples (window simulations, RMSE per channel; pass-1 cost: the fit's cost with that reconstruction).\n\n"
+        "samples (window simulations, RMSE per channel; pass-1 cost: the first pass's cost with that reconstruction on the comparison windows, its minimum linearised at the first pass's estimate).\n\n"
         "| reconstruction | pass-1 cost |";
   for (const ChannelFit& f : r.channels) md << " RMSE " << f.name << " fitted | RMSE " << f.name << " held out |";
   md << "\n|---|---|";
