@@ -62,6 +62,54 @@ bool InverseSpd(const Eigen::MatrixXd& H, Eigen::MatrixXd* inv) {
 
 }  // namespace
 
+namespace {
+
+// Window w's theta columns `cols` with its state projected out,
+// (I - B (B'B)^+ B') A.
+Eigen::MatrixXd ProjectState(const WindowJacobian& w, const std::vector<Eigen::Index>& cols) {
+  const Eigen::Index n = static_cast<Eigen::Index>(cols.size());
+  Eigen::MatrixXd A(w.A.rows(), n);
+  for (Eigen::Index k = 0; k < n; ++k) A.col(k) = w.A.col(cols[k]);
+  if (w.B.cols() > 0) {
+    const Eigen::MatrixXd BtB = w.B.transpose() * w.B;
+    const Eigen::MatrixXd BtA = w.B.transpose() * A;
+    A -= w.B * BtB.completeOrthogonalDecomposition().solve(BtA);
+  }
+  return A;
+}
+
+}  // namespace
+
+double LinearisedMinimumCost(const std::vector<WindowJacobian>& windows, const std::vector<bool>& active) {
+  std::vector<Eigen::Index> cols;
+  for (size_t i = 0; i < active.size(); ++i)
+    if (active[i]) cols.push_back(static_cast<Eigen::Index>(i));
+  const Eigen::Index n = static_cast<Eigen::Index>(cols.size());
+  Eigen::MatrixXd H = Eigen::MatrixXd::Zero(n, n);
+  Eigen::VectorXd g = Eigen::VectorXd::Zero(n);
+  double ss = 0.0;
+  for (const WindowJacobian& w : windows) {
+    // The window state's own least-squares step first: P r.
+    Eigen::VectorXd r = w.r;
+    if (w.B.cols() > 0) {
+      const Eigen::MatrixXd BtB = w.B.transpose() * w.B;
+      r -= w.B * BtB.completeOrthogonalDecomposition().solve(Eigen::VectorXd(w.B.transpose() * w.r));
+    }
+    ss += r.squaredNorm();
+    if (n == 0) continue;
+    const Eigen::MatrixXd A = ProjectState(w, cols);
+    H.noalias() += A.transpose() * A;
+    g.noalias() += A.transpose() * r;
+  }
+  if (!std::isfinite(ss) || !H.allFinite() || !g.allFinite()) return INFINITY;
+  double drop = 0.0;
+  if (n > 0) {
+    const Eigen::VectorXd step = H.completeOrthogonalDecomposition().solve(g);
+    if (step.allFinite()) drop = g.dot(step);
+  }
+  return 0.5 * std::max(0.0, ss - drop);
+}
+
 ThetaCovariance EstimateCovariance(const std::vector<WindowJacobian>& windows, const std::vector<bool>& active,
                                    bool residuals_white) {
   ThetaCovariance out;
@@ -72,23 +120,22 @@ ThetaCovariance EstimateCovariance(const std::vector<WindowJacobian>& windows, c
   const Eigen::Index n = static_cast<Eigen::Index>(cols.size());
   out.classic = out.robust = out.used = Eigen::MatrixXd::Constant(n_all, n_all, NAN);
   out.inflation = Eigen::VectorXd::Constant(n_all, NAN);
+  out.numerical = Eigen::VectorXd::Constant(n_all, NAN);
   if (n == 0 || windows.empty()) return out;
   Eigen::MatrixXd H = Eigen::MatrixXd::Zero(n, n);
   std::vector<Eigen::VectorXd> g;
   std::vector<Eigen::MatrixXd> Hw;
+  Eigen::VectorXd gn = Eigen::VectorXd::Zero(n);  // sum_w At_w' delta_w
+  bool have_numerical = true;
   double ss = 0.0;
   double rows = 0.0, states = 0.0;
   for (const WindowJacobian& w : windows) {
-    Eigen::MatrixXd A(w.A.rows(), n);
-    for (Eigen::Index k = 0; k < n; ++k) A.col(k) = w.A.col(cols[k]);
-    if (w.B.cols() > 0) {
-      const Eigen::MatrixXd BtB = w.B.transpose() * w.B;
-      const Eigen::MatrixXd BtA = w.B.transpose() * A;
-      A -= w.B * BtB.completeOrthogonalDecomposition().solve(BtA);
-    }
+    const Eigen::MatrixXd A = ProjectState(w, cols);
     Hw.push_back(A.transpose() * A);
     H.noalias() += Hw.back();
     g.push_back(A.transpose() * w.r);
+    if (w.numerical.size() == w.r.size()) gn.noalias() += A.transpose() * w.numerical;
+    else have_numerical = false;
     ss += w.r.squaredNorm();
     rows += static_cast<double>(w.r.size());
     states += static_cast<double>(w.B.cols());
@@ -122,10 +169,14 @@ ThetaCovariance EstimateCovariance(const std::vector<WindowJacobian>& windows, c
   // between channels); with white residuals the two agree up to the
   // sandwich's scatter. Correlated residuals: the sandwich's correlations and
   // t(G-1) intervals.
+  // The step error of the estimate (Richardson, RK4: 16/15 of the half-step shift).
+  Eigen::VectorXd b = Eigen::VectorXd::Zero(n);
+  if (have_numerical) b = (16.0 / 15.0) * (Hinv * gn).cwiseAbs();
+  if (!b.allFinite()) b.setZero();
   Eigen::MatrixXd used = classic;
   {
     Eigen::VectorXd sd(n);
-    for (Eigen::Index i = 0; i < n; ++i) sd[i] = std::sqrt(std::max(robust(i, i), classic(i, i)));
+    for (Eigen::Index i = 0; i < n; ++i) sd[i] = std::sqrt(std::max(robust(i, i), classic(i, i)) + b[i] * b[i]);
     for (Eigen::Index i = 0; i < n; ++i)
       for (Eigen::Index j = 0; j < n; ++j) {
         const double rij = robust(i, j) / std::sqrt(robust(i, i) * robust(j, j));
@@ -142,6 +193,7 @@ ThetaCovariance EstimateCovariance(const std::vector<WindowJacobian>& windows, c
   }
   for (Eigen::Index a = 0; a < n; ++a) {
     out.inflation[cols[a]] = std::sqrt(robust(a, a) / classic(a, a));
+    if (have_numerical) out.numerical[cols[a]] = b[a];
     for (Eigen::Index b = 0; b < n; ++b) {
       out.classic(cols[a], cols[b]) = classic(a, b);
       out.robust(cols[a], cols[b]) = robust(a, b);
