@@ -123,6 +123,7 @@ endforeach()
 # --- The CLI.
 add_executable(fathom
   app/args.cc
+  app/bench_command.cc
   app/identify_command.cc
   app/main.cc
   app/plot_command.cc

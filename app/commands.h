@@ -13,6 +13,7 @@ int PluginsCommand(const std::vector<std::string>& args);
 int IdentifyCommand(const std::vector<std::string>& args);
 int PlotCommand(const std::vector<std::string>& args);
 int SweepCommand(const std::vector<std::string>& args);
+int BenchCommand(const std::vector<std::string>& args);
 
 }  // namespace fathom
 

@@ -26,6 +26,7 @@ const char* kUsage =
     "  plot RUN_DIR          PNG figures of a run: top view, states vs references, tau, thrusters, cross-track\n"
     "  sweep plan|run|collect|slurm|compare  grids and Monte Carlo of runs, here or on Slurm (docs/sweeps.md)\n"
     "  vehicle MODEL         print a model's mass, thrusters, configuration matrix T and thrust limits\n"
+    "  bench [--json] [--quick]  how fast fathom runs here, as ratios to a bare Bullet step in the same run\n"
     "  version               print the version\n\n"
     "exit codes: 0 ok, 2 bad input, 3 the simulation diverged, 4 a plugin failed, crashed, hung or called exit(),\n"
     "  5 an output could not be written, 130/143 stopped by SIGINT/SIGTERM, 1 internal error (README, Exit codes)\n";
@@ -50,12 +51,13 @@ int main(int argc, char** argv) {
     if (cmd == "identify") return fathom::IdentifyCommand(args);
     if (cmd == "plot") return fathom::PlotCommand(args);
     if (cmd == "sweep") return fathom::SweepCommand(args);
+    if (cmd == "bench") return fathom::BenchCommand(args);
     if (cmd == "version" || cmd == "--version") {
       std::cout << "fathom " << FATHOM_VERSION << "\n";
       return fathom::kExitOk;
     }
     std::cerr << "fathom: unknown command '" << cmd << "'"
-              << fathom::DidYouMean(cmd, {"run", "render", "identify", "plot", "plugins", "sweep", "vehicle", "version", "help"}) << "\n"
+              << fathom::DidYouMean(cmd, {"run", "render", "identify", "plot", "plugins", "sweep", "vehicle", "bench", "version", "help"}) << "\n"
               << kUsage;
     return fathom::kExitBadInput;
   } catch (const fathom::InputError& e) {

@@ -3,6 +3,7 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cerrno>
 #include <charconv>
@@ -57,6 +58,7 @@ void CsvLog::Open(const std::string& path, const std::vector<std::string>& colum
   written_ = 0;
   buf_.clear();
   buf_.reserve(kBufferBytes + 4096);
+  cells_.assign(columns.size(), Cell{});
   for (size_t i = 0; i < columns.size(); ++i) {
     if (i) buf_ += ',';
     buf_ += columns[i];
@@ -68,9 +70,24 @@ void CsvLog::Open(const std::string& path, const std::vector<std::string>& colum
 
 void CsvLog::Row(const double* values, size_t n) {
   if (fd_ < 0 || failed_) return;
+  const size_t cached = std::min(n, cells_.size());
   for (size_t i = 0; i < n; ++i) {
     if (i) buf_ += ',';
-    AppendDouble(&buf_, values[i]);
+    if (i >= cached) {
+      AppendDouble(&buf_, values[i]);
+      continue;
+    }
+    // A column whose value did not change since the last row (a signal held
+    // between updates at a lower rate) reuses its text.
+    Cell& c = cells_[i];
+    uint64_t bits;
+    std::memcpy(&bits, values + i, sizeof bits);
+    if (c.len == 0 || c.bits != bits) {
+      const auto r = std::to_chars(c.text, c.text + sizeof c.text, values[i]);
+      c.len = static_cast<unsigned char>(r.ptr - c.text);
+      c.bits = bits;
+    }
+    buf_.append(c.text, c.len);
   }
   buf_ += '\n';
   if (buf_.size() >= kBufferBytes || std::chrono::steady_clock::now() - last_flush_ >= kFlushInterval) WriteBuffer();

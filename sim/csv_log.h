@@ -61,6 +61,14 @@ class CsvLog {
   uint64_t written_ = 0;          // bytes in the file: whole rows only
   std::string path_;
   std::string buf_;               // whole rows not yet written
+  // Each column's last value and its text (the shortest round-trip form is
+  // at most 24 characters).
+  struct Cell {
+    uint64_t bits = 0;
+    unsigned char len = 0;  // 0: none yet
+    char text[31];
+  };
+  std::vector<Cell> cells_;
   std::chrono::steady_clock::time_point last_flush_{};
   CsvLog* prev_ = nullptr;        // the open logs, for EmergencyFlushAll
   CsvLog* next_ = nullptr;

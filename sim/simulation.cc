@@ -19,6 +19,7 @@
 #include "sim/csv_log.h"
 #include "sim/error.h"
 #include "sim/frames.h"
+#include "sim/physics_world.h"
 #include "sim/plugin_host.h"
 #include "sim/rigid_body.h"
 #include "sim/sanity_bounds.h"
@@ -30,45 +31,25 @@ namespace fs = std::filesystem;
 using math::Matrix6d;
 using marine::kStateNames;
 
+// Whether x[0..n) are all finite: a value is NaN or infinite exactly when its
+// exponent bits are all set. Integer operations without a branch per value,
+// which the compiler vectorises (a floating-point sum cannot be reordered).
+bool AllFinite(const double* x, int n) {
+  constexpr uint64_t kExponent = 0x7ff0000000000000ull;
+  uint64_t bad = 0;
+  for (int i = 0; i < n; ++i) {
+    uint64_t bits;
+    std::memcpy(&bits, x + i, sizeof bits);
+    bad |= static_cast<uint64_t>((bits & kExponent) == kExponent);
+  }
+  return bad == 0;
+}
+
 // A saved state starts with these, then the model's fingerprint.
 constexpr char kStateMagic[8] = {'F', 'A', 'T', 'H', 'O', 'M', 'S', 'T'};
 constexpr uint32_t kStateFormat = 2;  // 2: the energy ledger
 
 }  // namespace
-
-// The Bullet world of one running state. Its collision pools are sized for a
-// few vehicles (Bullet allocates beyond them on demand): Bullet's defaults
-// (4096 manifolds and algorithms) cost ~15 ms of allocation and zeroing, paid
-// at every reset, clone and restore, which rebuild the world.
-btDefaultCollisionConstructionInfo SmallPools() {
-  btDefaultCollisionConstructionInfo info;
-  info.m_defaultMaxPersistentManifoldPoolSize = 64;
-  info.m_defaultMaxCollisionAlgorithmPoolSize = 64;
-  return info;
-}
-
-class PhysicsWorld {
- public:
-  PhysicsWorld()
-      : config_(SmallPools()), dispatcher_(&config_), world_(&dispatcher_, &broadphase_, &solver_, &config_) {
-    world_.setGravity(btVector3(0, 0, 0));
-  }
-  btDiscreteDynamicsWorld* world() { return &world_; }
-  // Broad phase at the bodies' current poses: afterwards every pair of bodies
-  // whose bounding boxes overlap is in the pair cache.
-  const btBroadphasePairArray& OverlappingPairs() {
-    world_.updateAabbs();
-    broadphase_.calculateOverlappingPairs(&dispatcher_);
-    return broadphase_.getOverlappingPairCache()->getOverlappingPairArray();
-  }
-
- private:
-  btDefaultCollisionConfiguration config_;
-  btCollisionDispatcher dispatcher_;
-  btDbvtBroadphase broadphase_;
-  btSequentialImpulseConstraintSolver solver_;
-  btDiscreteDynamicsWorld world_;
-};
 
 // One vehicle's share of the running state.
 struct Simulation::VehicleRun {
@@ -127,6 +108,8 @@ struct Simulation::VehicleRun {
   std::vector<Column> columns;
   CsvLog log;
   std::vector<double> row;
+  // (M_RB + M_RB') / 2, the matrix C_RB(nu) nu is built from (math::CoriolisForce).
+  Matrix6d M_RB_sym;
   // The factorisation of the last M_RB + M_A (a cache: NaN = none yet).
   Matrix6d M_factored = Matrix6d::Constant(std::nan(""));
   Eigen::PartialPivLU<Matrix6d> lu;
@@ -226,6 +209,7 @@ void Simulation::Build(bool echo_warnings) {
   for (const VehicleEntry& entry : model_->vehicles()) {
     auto v = std::make_unique<VehicleRun>();
     v->entry = &entry;
+    v->M_RB_sym = 0.5 * (entry.M_RB + entry.M_RB.transpose());
     v->state = v->bus.Get(FATHOM_SIG_STATE, FATHOM_STATE_SIZE);
     v->state_meas = v->bus.Get(FATHOM_SIG_STATE_MEAS, FATHOM_STATE_SIZE);
     v->ref = v->bus.Get(FATHOM_SIG_REF, FATHOM_STATE_SIZE);
@@ -639,8 +623,10 @@ bool Simulation::Step() {
 }
 
 math::Vector6d Simulation::Acceleration(const VehicleRun& v, const math::Vector6d& nu, const double* wrench) const {
-  const Matrix6d& M_RB = v.entry->M_RB;
-  const math::Vector6d rhs = Eigen::Map<const math::Vector6d>(wrench) - math::CoriolisForce(M_RB, nu);
+  // math::CoriolisForce(M_RB, nu), with its symmetric part formed once.
+  const math::Vector6d a = v.M_RB_sym * nu;
+  const math::Vector6d rhs =
+      Eigen::Map<const math::Vector6d>(wrench) - math::CoriolisTimesNuT<double>(a.head<3>(), a.tail<3>(), nu);
   math::Vector6d nu_dot = v.lu.solve(rhs);
   if (v.entry->spec.planar) {
     // Thesis eq. 3.16: the planar restriction drops heave, roll and pitch. With
@@ -668,11 +654,7 @@ void Simulation::CheckOutputs(const PluginInstance& p, double t, const char* whe
                              " to " + where + when + buf + " (every plugin output must be finite)");
   };
   const auto check = [&](const VehicleRun& v, const double* x, int n, const char* signal, const char* const* names) {
-    // x * 0 is 0 for a finite x and NaN otherwise: one sum tells whether all
-    // are finite (the common case, without a branch per value).
-    double any = 0.0;
-    for (int i = 0; i < n; ++i) any += x[i] * 0.0;
-    if (any == 0.0) return;
+    if (AllFinite(x, n)) return;  // the common case
     for (int i = 0; i < n; ++i)
       if (!std::isfinite(x[i]))
         fail(std::string(signal) + " " + (names ? names[i] : std::to_string(i)) + " of vehicle '" + v.name() + "'",

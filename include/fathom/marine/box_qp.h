@@ -137,6 +137,8 @@ class BoxQp {
 
   // H x + g at the last solution (valid after Solve).
   const Eigen::VectorXd& gradient() const { return grad_; }
+  // gradient() = H x + g, computed as Solve computes it.
+  void RefreshGradient(const Eigen::VectorXd& g, const Eigen::VectorXd& x) { Gradient(g, x); }
 
  private:
   void Gradient(const Eigen::VectorXd& g, const Eigen::VectorXd& x) {

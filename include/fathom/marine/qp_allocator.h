@@ -51,6 +51,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -122,12 +123,14 @@ class QpAllocator {
     status_.setZero();
     x_.setZero();
     t_prev_ = -1.0;
+    repeat_ = false;
   }
   // Running state: the warm start (working set, last solution, last peak
-  // bound). Everything else is configuration or rewritten by every Solve.
+  // bound) and the tau it solved. Everything else is configuration or
+  // rewritten by every Solve.
   template <class S>
   void State(S& s) {
-    s(status_, x_, t_prev_);
+    s(status_, x_, t_prev_, last_tau_, repeat_);
   }
 
   // Solves for tau_S (m); warm-started from the previous call.
@@ -137,10 +140,27 @@ class QpAllocator {
     sol_.iterations = 0;
     sol_.box_solves = 0;
     sol_.converged = true;
+    if (beta_ == 0.0 && repeat_ && last_tau_.size() == tau.size() &&
+        std::memcmp(last_tau_.data(), tau.data(), sizeof(double) * static_cast<size_t>(tau.size())) == 0) {
+      // The tau of the last solve (a controller at a lower rate than the
+      // allocator holds its output), from that solve's own solution: the
+      // active-set method's first iteration would factorise the same free
+      // set, solve for the same x (every free value inside its bounds, so
+      // no step is blocked) and find no multiplier to release. Its result,
+      // to the bit, is the last one, after one iteration; only the gradient
+      // is recomputed (it is not part of the saved state).
+      box_.RefreshGradient(g_, x_);
+      sol_.iterations = 1;
+      sol_.box_solves = 1;
+      Finish(tau, std::numeric_limits<double>::infinity(), x_.cwiseAbs().maxCoeff());
+      return sol_;
+    }
     // Peak unconstrained: the box QP with the thrust limits only.
     BoxSolve(lo_, hi_);
     const double t0 = x_.cwiseAbs().maxCoeff();
     if (beta_ == 0.0) {
+      repeat_ = sol_.converged;
+      last_tau_ = tau;
       Finish(tau, std::numeric_limits<double>::infinity(), t0);
       return sol_;
     }
@@ -401,6 +421,8 @@ class QpAllocator {
   Eigen::Matrix<Eigen::Index, Eigen::Dynamic, 1> free_idx_;
   Eigen::VectorXi status_;
   double t_prev_ = -1.0;
+  Eigen::VectorXd last_tau_;  // the tau x_ and status_ solve (beta = 0), when repeat_
+  bool repeat_ = false;
   double m_strict_ = 0.0, m_tie_ = 0.0;
   QpSolution sol_;
 };

@@ -359,6 +359,9 @@ class ThrusterBank {
         throw std::domain_error("thruster_cmd[" + std::to_string(i) + "] (thruster " + std::to_string(i + 1) +
                                 ") is not a finite number");
     const double* c = delay_.Apply(t, cmd, 1e-6 * dt);
+    // First-order rotors with one time constant share one exp(-dt / tau)
+    // (the value FirstOrderStep computes).
+    double tau = 0.0, decay = 0.0;
     for (size_t i = 0; i < thrusters_.size(); ++i) {
       const Thruster& th = thrusters_[i];
       const double s = th.SetPoint(command_, c[i]);
@@ -366,7 +369,15 @@ class ThrusterBank {
       rpm_[i] = state_[i];  // n(t) acts during [t, t + dt]
       set_point_[i] = s;
       thrust_[static_cast<Eigen::Index>(i)] = th.curve.Thrust(rpm_[i]);
-      state_[i] = th.Advance(state_[i], s, dt);  // n(t + dt)
+      if (th.dynamics == Dynamics::kFirstOrder) {
+        if (th.time_constant != tau || decay == 0.0) {
+          tau = th.time_constant;
+          decay = std::exp(-dt / tau);
+        }
+        state_[i] = s + (state_[i] - s) * decay;  // FirstOrderStep: n(t + dt)
+      } else {
+        state_[i] = th.Advance(state_[i], s, dt);  // n(t + dt)
+      }
     }
     return BodyWrench(T_, thrust_);
   }
