@@ -38,6 +38,7 @@
 
 #include <algorithm>
 #include <array>
+#include <charconv>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -50,6 +51,7 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <thread>
 #include <utility>
@@ -261,6 +263,28 @@ std::vector<std::array<double, 12>> Trajectory(const std::string& path, double s
   return out;
 }
 
+// The rows of a CSV log fathom wrote (header skipped).
+std::vector<std::vector<double>> ReadRows(const std::string& path) {
+  std::ifstream in(path);
+  std::string line;
+  std::getline(in, line);
+  std::vector<std::vector<double>> rows;
+  while (std::getline(in, line)) {
+    std::vector<double> row;
+    const char* p = line.data();
+    const char* end = p + line.size();
+    while (p < end) {
+      double v = 0.0;
+      const auto r = std::from_chars(p, end, v);
+      if (r.ec != std::errc()) return {};
+      row.push_back(v);
+      p = r.ptr < end && *r.ptr == ',' ? r.ptr + 1 : r.ptr;
+    }
+    rows.push_back(std::move(row));
+  }
+  return rows;
+}
+
 class Progress {
  public:
   explicit Progress(int total) : total_(total), tty_(::isatty(STDERR_FILENO) == 1) {}
@@ -278,6 +302,12 @@ class Progress {
   int total_, done_ = -1;
   bool tty_;
 };
+
+std::string Short(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.2g", v);
+  return buf;
+}
 
 std::string Fixed(double v, int digits) {
   char buf[64];
@@ -381,12 +411,16 @@ int BenchCommand(const std::vector<std::string>& argv) {
   Eigen::VectorXd tau(6);
   long qp_k = 0;
   volatile double qp_sink = 0.0;  // keeps the solves
-  // One log row of the lawnmower's columns.
+  // Log rows: the lawnmower's own, 20 s of them (read back from its log), written again in turn.
+  for (int i = 0; i < 20000; ++i) sim_lawn->Step();
+  sim_lawn->FlushLogs();
+  const std::vector<std::vector<double>> rows = ReadRows((fs::path(logged[2].second) / "rov.csv").string());
   CsvLog row_log;
   const std::vector<std::string> columns = sim_lawn->log_columns(0);
+  if (rows.empty() || rows[0].size() != columns.size())
+    throw std::runtime_error("fathom bench: the lawnmower's log did not read back");
   row_log.Open(scratch.File("log_row.csv"), columns);
-  std::vector<double> row(columns.size());
-  for (size_t i = 0; i < row.size(); ++i) row[i] = sim_lawn->state(0)[i % 12] * (1.0 + 1e-3 * static_cast<double>(i));
+  size_t row_k = 0;
   const double h_lawn = 0.001;
 
   BareBullet bare;
@@ -422,10 +456,12 @@ int BenchCommand(const std::vector<std::string>& argv) {
                        qp_sink = qp_sink + qp.Solve(tau).f[0];
                      }
                    }, {}});
-  items.push_back({"log_row", "one CSV log row of the lawnmower's " + std::to_string(columns.size()) + " columns",
+  items.push_back({"log_row", "one CSV log row of the lawnmower's " + std::to_string(columns.size()) +
+                                 " columns (its own rows of 20 s in turn)",
                    "us/call", 0.0, 0,
                    [&](long n) {
-                     for (long i = 0; i < n; ++i) row_log.Row(row.data(), row.size());
+                     for (long i = 0; i < n; ++i, row_k = (row_k + 1) % rows.size())
+                       row_log.Row(rows[row_k].data(), rows[row_k].size());
                    }, {}});
   items.push_back({"world_load", "load, compile and configure the lawnmower world", "us/call", 0.0, 0,
                    [&](long n) {
@@ -498,7 +534,7 @@ int BenchCommand(const std::vector<std::string>& argv) {
               Fixed(rk4_step * 1e3, 0).c_str(), rk4_error, check_duration, tolerance);
   for (const auto& c : checked)
     std::printf(" %s ms %s", Fixed(c["step"].get<double>() * 1e3, 0).c_str(),
-                c["error"].is_null() ? "failed" : Fixed(c["error"].get<double>(), 6).c_str());
+                c["error"].is_null() ? "failed" : Short(c["error"].get<double>()).c_str());
   std::printf("\nus: the fastest of the rounds; x baseline: that over the fastest bare Bullet step of the same run.\n");
   return kExitOk;
 }

@@ -280,6 +280,10 @@ std::string ShortNumber(double v) {
 
 void PluginInstance::WarnUnownedOutput(double t) {
   if (warned_unowned_ || plugin_.kind() != FATHOM_KIND_CONTROLLER) return;
+  // The common case first, without building any text (a step allocates nothing).
+  bool any = false;
+  for (int k = 0; k < 6; ++k) any = any || (!plugin_.owned[k] && wrench_out_[k] != 0.0 && std::isfinite(wrench_out_[k]));
+  if (!any) return;
   static const char* const kDof[6] = {"u", "v", "z", "roll", "pitch", "yaw"};
   static const char* const kWhat[6] = {"surge force X", "sway force Y", "heave force Z",
                                        "roll moment K", "pitch moment M", "yaw moment N"};

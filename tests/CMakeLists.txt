@@ -42,6 +42,8 @@ fathom_test(test_csv_log sim/test_csv_log.cc)
 fathom_test(test_plugin_lifetime sim/test_plugin_lifetime.cc)
 target_link_libraries(test_plugin_lifetime PRIVATE ${CMAKE_DL_LIBS})
 fathom_test(test_contact sim/test_contact.cc)
+# Issue 18: a step allocates nothing (counting operator new/delete and malloc in this binary).
+fathom_test(test_step_allocations sim/test_step_allocations.cc)
 fathom_test(test_input_files sim/test_input_files.cc)
 fathom_test_plugin(test_nan_ctrl sim/plugins/nan_ctrl.cc)
 fathom_test_plugin(test_nan_env sim/plugins/nan_env.cc)
@@ -99,6 +101,12 @@ add_test(NAME install_tree_standalone
   COMMAND ${CMAKE_COMMAND} -E env FATHOM_BUILD=${CMAKE_BINARY_DIR} SRC=${CMAKE_SOURCE_DIR}
           CMAKE=${CMAKE_COMMAND} bash ${CMAKE_SOURCE_DIR}/tests/integration/install_tree_test.sh)
 set_tests_properties(install_tree_standalone PROPERTIES TIMEOUT 600)
+
+# `fathom bench --quick --json` (issue 18): its JSON's structure, every ratio finite and positive (no timing asserted).
+add_test(NAME bench_cli
+  COMMAND ${CMAKE_COMMAND} -E env FATHOM=$<TARGET_FILE:fathom>
+          /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/integration/bench_cli_test.py)
+set_tests_properties(bench_cli PROPERTIES TIMEOUT 300)
 
 # Every thesis experiment world loads and runs (2 simulated seconds each).
 add_test(NAME thesis_worlds
