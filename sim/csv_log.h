@@ -1,6 +1,8 @@
 // CSV log writer: a header row, then one row of doubles per call. Numbers are
 // written in the shortest form that reads back to the same double
-// (std::to_chars), so logs are exact and byte-for-byte deterministic.
+// (std::to_chars), so logs are exact and
+// byte-for-byte deterministic. A column whose value is the same as in the
+// last row reuses its text.
 //
 // The file only ever holds whole rows: rows collect in a buffer that goes to
 // the file with write(2) when it passes 64 KiB, at least once a second of wall

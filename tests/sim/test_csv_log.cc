@@ -3,6 +3,7 @@
 #include "sim/csv_log.h"
 
 #include <sys/resource.h>
+#include <unistd.h>
 
 #include <charconv>
 #include <chrono>
@@ -10,6 +11,7 @@
 #include <thread>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <limits>
@@ -354,3 +356,20 @@ TEST(AtomicFile, AFailedWriteLeavesTheOldFileAndNoTemporary) {
 
 }  // namespace
 }  // namespace fathom
+
+// A column that keeps its value reuses its text; a changed value is written anew.
+TEST(CsvLog, HeldValuesAndChangedValuesBothReadBack) {
+  const std::string path = ::testing::TempDir() + "/fathom_csv_held_" + std::to_string(::getpid()) + ".csv";
+  {
+    fathom::CsvLog log;
+    log.Open(path, {"a", "b"});
+    const double rows[4][2] = {{0.1, -0.0}, {0.1, 0.0}, {0.30000000000000004, 0.0}, {0.1, 1e300}};
+    for (const auto& r : rows) log.Row(r, 2);
+    log.Close();
+  }
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  EXPECT_EQ(ss.str(), "a,b\n0.1,-0\n0.1,0\n0.30000000000000004,0\n0.1,1e+300\n");
+  std::remove(path.c_str());
+}
