@@ -45,24 +45,6 @@ bool AllFinite(const double* x, int n) {
   return bad == 0;
 }
 
-// lu.solve(b) for the 6x6 system, in Eigen's own order of operations (the
-// permutation, then the column-oriented unit-lower and upper triangular
-// solves of its triangular_solve_vector, one panel for n = 6), so the result
-// is the same to the bit, without its general-size loops.
-math::Vector6d SolveFactored(const Eigen::PartialPivLU<Matrix6d>& lu, const math::Vector6d& b) {
-  const Matrix6d& LU = lu.matrixLU();
-  const auto& perm = lu.permutationP().indices();
-  double x[6];
-  for (int i = 0; i < 6; ++i) x[perm[i]] = b[i];
-  for (int i = 0; i < 6; ++i)
-    for (int j = i + 1; j < 6; ++j) x[j] -= x[i] * LU(j, i);
-  for (int i = 5; i >= 0; --i) {
-    x[i] /= LU(i, i);
-    for (int j = 0; j < i; ++j) x[j] -= x[i] * LU(j, i);
-  }
-  return Eigen::Map<const math::Vector6d>(x);
-}
-
 // A saved state starts with these, then the model's fingerprint.
 constexpr char kStateMagic[8] = {'F', 'A', 'T', 'H', 'O', 'M', 'S', 'T'};
 constexpr uint32_t kStateFormat = 2;  // 2: the energy ledger
@@ -645,7 +627,7 @@ math::Vector6d Simulation::Acceleration(const VehicleRun& v, const math::Vector6
   const math::Vector6d a = v.M_RB_sym * nu;
   const math::Vector6d rhs =
       Eigen::Map<const math::Vector6d>(wrench) - math::CoriolisTimesNuT<double>(a.head<3>(), a.tail<3>(), nu);
-  math::Vector6d nu_dot = SolveFactored(v.lu, rhs);
+  math::Vector6d nu_dot = v.lu.solve(rhs);
   if (v.entry->spec.planar) {
     // Thesis eq. 3.16: the planar restriction drops heave, roll and pitch. With
     // w = p = q = 0 the surge, sway and yaw rows of the 6x6 system then solve
