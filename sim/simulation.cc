@@ -34,7 +34,7 @@ using marine::kStateNames;
 // Whether x[0..n) are all finite: a value is NaN or infinite exactly when its
 // exponent bits are all set. Integer operations without a branch per value,
 // which the compiler vectorises (a floating-point sum cannot be reordered).
-bool AllFinite(const double* x, int n) {
+inline bool AllFinite(const double* x, int n) {
   constexpr uint64_t kExponent = 0x7ff0000000000000ull;
   uint64_t bad = 0;
   for (int i = 0; i < n; ++i) {
@@ -653,12 +653,15 @@ void Simulation::CheckOutputs(const PluginInstance& p, double t, const char* whe
     throw PluginRuntimeError(spec().path + ": " + p.Label() + " wrote " + (std::isnan(x) ? "NaN" : "an infinite value") +
                              " to " + where + when + buf + " (every plugin output must be finite)");
   };
-  const auto check = [&](const VehicleRun& v, const double* x, int n, const char* signal, const char* const* names) {
-    if (AllFinite(x, n)) return;  // the common case
+  const auto report = [&](const VehicleRun& v, const double* x, int n, const char* signal, const char* const* names) {
     for (int i = 0; i < n; ++i)
       if (!std::isfinite(x[i]))
         fail(std::string(signal) + " " + (names ? names[i] : std::to_string(i)) + " of vehicle '" + v.name() + "'",
              x[i]);
+  };
+  // The common case (all finite) inline; the message only when something is not.
+  const auto check = [&](const VehicleRun& v, const double* x, int n, const char* signal, const char* const* names) {
+    if (!AllFinite(x, n)) report(v, x, n, signal, names);
   };
   const int kind = p.kind();
   if (kind == FATHOM_KIND_CONTROLLER) {
