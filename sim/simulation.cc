@@ -623,10 +623,7 @@ bool Simulation::Step() {
 }
 
 math::Vector6d Simulation::Acceleration(const VehicleRun& v, const math::Vector6d& nu, const double* wrench) const {
-  // math::CoriolisForce(M_RB, nu), with its symmetric part formed once.
-  const math::Vector6d a = v.M_RB_sym * nu;
-  const math::Vector6d rhs =
-      Eigen::Map<const math::Vector6d>(wrench) - math::CoriolisTimesNuT<double>(a.head<3>(), a.tail<3>(), nu);
+  const math::Vector6d rhs = Eigen::Map<const math::Vector6d>(wrench) - math::CoriolisForceSym(v.M_RB_sym, nu);
   math::Vector6d nu_dot = v.lu.solve(rhs);
   if (v.entry->spec.planar) {
     // Thesis eq. 3.16: the planar restriction drops heave, roll and pitch. With

@@ -119,10 +119,12 @@ inline Coefficients FromNamed(const std::map<std::string, double>& named, double
 
 // The hydrodynamic force on the body (everything but M_A nu_dot), body FRD.
 // c.quad must hold NonzeroQuadratic(c.D_quad) (FromNamed fills it).
-inline Vector6d HydrodynamicForce(const Coefficients& c, const Vector6d& nu_r, bool coriolis) {
+// M_A_sym, when given: (M_A + M_A')/2, formed once by the caller (the same numbers).
+inline Vector6d HydrodynamicForce(const Coefficients& c, const Vector6d& nu_r, bool coriolis,
+                                  const Matrix6d* M_A_sym = nullptr) {
   Vector6d f = math::LinearDamping(c.D_lin, nu_r);
   for (const QuadraticTerm& q : c.quad) f(q.i) += q.c * nu_r(q.j) * std::abs(nu_r(q.k));
-  if (coriolis) f -= math::CoriolisForce(c.M_A, nu_r);
+  if (coriolis) f -= M_A_sym ? math::CoriolisForceSym(*M_A_sym, nu_r) : math::CoriolisForce(c.M_A, nu_r);
   return f;
 }
 

@@ -73,6 +73,7 @@ class Hydrodynamics {
 
     coeffs_ = fathom::hydro::FromNamed(named, scale);
     if (!use_added_mass) coeffs_.M_A.setZero();
+    M_A_sym_ = 0.5 * (coeffs_.M_A + coeffs_.M_A.transpose());
     coriolis_ = use_coriolis;
     relative_ = params.Bool("relative_added_mass", true) && use_added_mass;
     // M_RB + M_A must stay positive definite; M_A itself usually is.
@@ -106,12 +107,13 @@ class Hydrodynamics {
       nu[i] = state_[FATHOM_U + i];
       nu_c[i] = current_[i];
     }
-    fathom::math::Vector6d f = fathom::hydro::HydrodynamicForce(coeffs_, nu - nu_c, coriolis_);
+    fathom::math::Vector6d f = fathom::hydro::HydrodynamicForce(coeffs_, nu - nu_c, coriolis_, &M_A_sym_);
     if (relative_) f += coeffs_.M_A * fathom::hydro::CurrentAcceleration(nu, nu_c);
     for (int i = 0; i < 6; ++i) wrench_[i] += f[i];
   }
 
   Coefficients coeffs_;
+  fathom::math::Matrix6d M_A_sym_ = fathom::math::Matrix6d::Zero();  // (M_A + M_A')/2 for C_A(nu_r) nu_r
   bool coriolis_ = true;
   bool relative_ = true;
   const double* state_ = nullptr;

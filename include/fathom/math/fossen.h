@@ -161,10 +161,15 @@ Eigen::Matrix<Scalar, 6, 1> CoriolisTimesNuT(const Eigen::Matrix<Scalar, 3, 1>& 
   c.template tail<3>() = -a1.cross(nu1) - a2.cross(nu2);
   return c;
 }
-inline Vector6d CoriolisForce(const Matrix6d& M, const Vector6d& nu) {
-  const Matrix6d ms = 0.5 * (M + M.transpose());
+// The same from ms = (M + M')/2 formed by the caller (once, for a constant M:
+// the rigid-body and added mass): the same numbers, without forming it again.
+inline Vector6d CoriolisForceSym(const Matrix6d& ms, const Vector6d& nu) {
   const Vector6d a = ms * nu;
   return CoriolisTimesNuT<double>(a.head<3>(), a.tail<3>(), nu);
+}
+inline Vector6d CoriolisForce(const Matrix6d& M, const Vector6d& nu) {
+  const Matrix6d ms = 0.5 * (M + M.transpose());
+  return CoriolisForceSym(ms, nu);
 }
 
 // Linear hydrodynamic damping force, tau_lin = D_lin nu_r [N, N m], where D_lin holds
