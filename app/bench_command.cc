@@ -6,9 +6,10 @@
 // world every running state steps, with one box body). Ratios travel between
 // machines and loads; microseconds do not.
 //
-// What is measured (each in rounds, interleaved with the baseline, so that a
-// burst of load from other processes hits both; each figure is the fastest
-// round, the one least disturbed):
+// What is measured, in CPU time of the bench's thread (the time it waits
+// while other processes run is not the step's), in rounds interleaved with
+// the baseline, so that what load remains (caches, memory bandwidth, the
+// other hyperthread) hits both; each figure is the fastest round:
 //   bullet_step          the baseline: one btDiscreteDynamicsWorld::stepSimulation, one body
 //   default_world        worlds/default.world (hydrodynamics, restoring, scripted wrench)
 //   closed_loop_world    worlds/bluerov_closed_loop.world (SMC, PID, QP, 8 thrusters, sensor noise)
@@ -30,6 +31,7 @@
 // Output: a table (stdout), or with --json one JSON object (fathom_version,
 // machine, mode, rounds, baseline, results[], rk4_step); progress on stderr
 // when it is a terminal. Exit 0, 2 on a bad option.
+#include <time.h>
 #include <unistd.h>
 
 #include <fathom/marine/configuration_matrix.h>
@@ -76,7 +78,6 @@ namespace fathom {
 namespace {
 
 namespace fs = std::filesystem;
-using Clock = std::chrono::steady_clock;
 
 const char* kBenchUsage =
     "usage: fathom bench [--json] [--quick] [--worlds DIR]\n\n"
@@ -151,16 +152,24 @@ class ScratchDir {
   std::vector<std::string> files_;
 };
 
-// Runs `work(n)` (n iterations) in growing batches until `seconds` have
-// passed; returns microseconds per iteration.
+// CPU time of this thread (s): what the work costs, without the time the
+// thread waits while other processes of a shared machine run.
+double ThreadSeconds() {
+  timespec ts{};
+  ::clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+// Runs `work(n)` (n iterations) in growing batches until `seconds` of this
+// thread's CPU time have passed; returns microseconds per iteration.
 double Time(const std::function<void(long)>& work, double seconds) {
   long n = 1, done = 0;
-  const Clock::time_point t0 = Clock::now();
+  const double t0 = ThreadSeconds();
   double elapsed = 0.0;
   while (true) {
     work(n);
     done += n;
-    elapsed = std::chrono::duration<double>(Clock::now() - t0).count();
+    elapsed = ThreadSeconds() - t0;
     if (elapsed >= seconds) break;
     n *= 2;
   }
@@ -252,13 +261,15 @@ std::vector<std::array<double, 12>> Trajectory(const std::string& path, double s
   Simulation sim(LoadWorldFile(path, {{"physics.step", h}, {"physics.duration", d}}), loader);
   const long stride = std::lround(every / step);
   std::vector<std::array<double, 12>> out;
-  while (true) {
+  // Up to the run's last step, which is not taken: it would finish the run,
+  // and the plugins' end-of-run warnings are not the bench's to show.
+  while (sim.step_count() < sim.total_steps()) {
     if (sim.step_count() % static_cast<uint64_t>(stride) == 0) {
       std::array<double, 12> s;
       sim.CurrentState(0, s.data());
       out.push_back(s);
     }
-    if (!sim.Step()) break;
+    sim.Step();
   }
   return out;
 }
@@ -535,7 +546,7 @@ int BenchCommand(const std::vector<std::string>& argv) {
   for (const auto& c : checked)
     std::printf(" %s ms %s", Fixed(c["step"].get<double>() * 1e3, 0).c_str(),
                 c["error"].is_null() ? "failed" : Short(c["error"].get<double>()).c_str());
-  std::printf("\nus: the fastest of the rounds; x baseline: that over the fastest bare Bullet step of the same run.\n");
+  std::printf("\nus: CPU microseconds of the bench thread, the fastest round; x baseline: that over the fastest bare Bullet step of the same run.\n");
   return kExitOk;
 }
 
