@@ -1,6 +1,8 @@
 // CSV log writer: a header row, then one row of doubles per call. Numbers are
 // written in the shortest form that reads back to the same double
-// (std::to_chars), so logs are exact and byte-for-byte deterministic.
+// (std::to_chars), so logs are exact and
+// byte-for-byte deterministic. A column whose value is the same as in the
+// last row reuses its text.
 //
 // The file only ever holds whole rows: rows collect in a buffer that goes to
 // the file with write(2) when it passes 64 KiB, at least once a second of wall
@@ -61,6 +63,14 @@ class CsvLog {
   uint64_t written_ = 0;          // bytes in the file: whole rows only
   std::string path_;
   std::string buf_;               // whole rows not yet written
+  // Each column's last value and its text (the shortest round-trip form is
+  // at most 24 characters).
+  struct Cell {
+    uint64_t bits = 0;
+    unsigned char len = 0;  // 0: none yet
+    char text[31];
+  };
+  std::vector<Cell> cells_;
   std::chrono::steady_clock::time_point last_flush_{};
   CsvLog* prev_ = nullptr;        // the open logs, for EmergencyFlushAll
   CsvLog* next_ = nullptr;
