@@ -124,6 +124,12 @@ add_test(NAME bad_inputs_cli
 # Nothing lost, nothing silent (issues 17 and 19): --force and the run directory's marker and manifest,
 # a full filesystem, SIGINT/SIGTERM/SIGKILL, and plugins that crash, throw 42, hang or call exit(0).
 fathom_test_plugin(test_misbehave sim/plugins/misbehave.cc)
+if(FATHOM_SANITIZE)
+  # Its null store, division by zero and stack overflow are the faults under
+  # test, for fathom's crash handler: not instrumented, so UBSan and ASan do
+  # not report them first (the rest of the process is).
+  target_compile_options(test_misbehave PRIVATE -fno-sanitize=all)
+endif()
 add_test(NAME output_safety
   COMMAND ${CMAKE_COMMAND} -E env FATHOM=$<TARGET_FILE:fathom> SRC=${CMAKE_SOURCE_DIR}
           TEST_PLUGINS=${CMAKE_BINARY_DIR}/test_plugins

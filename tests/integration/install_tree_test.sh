@@ -23,9 +23,11 @@ for f in share/fathom/worlds/default.world share/fathom/worlds/bluerov_closed_lo
 done
 mkdir -p "$tmp/work" && cd "$tmp/work" || fail "cd"
 # Runs the installed fathom under strace; fails if it touched the source or build tree.
+# (LeakSanitizer cannot run under ptrace: in a sanitizer build its leak check is off here.)
 traced() {
   local name=$1; shift
-  strace -f -qq -e trace=file,execve -o "$tmp/$name.trace" env -u FATHOM_PLUGIN_PATH -u FATHOM_MODEL_PATH "$@" \
+  strace -f -qq -e trace=file,execve -o "$tmp/$name.trace" env -u FATHOM_PLUGIN_PATH -u FATHOM_MODEL_PATH \
+    ASAN_OPTIONS="${ASAN_OPTIONS:+$ASAN_OPTIONS:}detect_leaks=0" "$@" \
     >"$tmp/$name.out" 2>"$tmp/$name.err"
   local rc=$?
   if grep -E "\"($src|$build)(/|\")" "$tmp/$name.trace" | head -5 | grep -q .; then
@@ -65,7 +67,7 @@ grep -q "openat(.*\"$p/share/fathom/models/bluerov2_heavy/bluerov2_heavy.urdf\""
   fail "model by name did not open the installed URDF"
 # $FATHOM_MODEL_PATH comes first: a model of the same name there wins.
 mkdir -p mymodels/bluerov2_heavy && cp "$p/share/fathom/models/bluerov2_heavy/bluerov2_heavy.urdf" mymodels/bluerov2_heavy/
-strace -f -qq -e trace=openat -o "$tmp/env.trace" env FATHOM_MODEL_PATH="$tmp/work/mymodels" "$fathom" run byname.world \
+strace -f -qq -e trace=openat -o "$tmp/env.trace" env FATHOM_MODEL_PATH="$tmp/work/mymodels" ASAN_OPTIONS="${ASAN_OPTIONS:+$ASAN_OPTIONS:}detect_leaks=0" "$fathom" run byname.world \
   --out run_env --quiet || fail "FATHOM_MODEL_PATH run"
 grep -q "\"$tmp/work/mymodels/bluerov2_heavy/bluerov2_heavy.urdf\"" "$tmp/env.trace" || fail "FATHOM_MODEL_PATH not used"
 grep -q "\"$p/share/fathom/models/bluerov2_heavy/bluerov2_heavy.urdf\"" "$tmp/env.trace" &&

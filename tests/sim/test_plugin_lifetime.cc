@@ -30,6 +30,13 @@ double ResidentBytes() {
 }
 
 TEST(PluginLifetime, LoadingTheSameWorldAThousandTimesKeepsMemoryFlat) {
+#if defined(__SANITIZE_ADDRESS__)
+  // ASan owns the allocator (freed memory waits in its quarantine) and maps
+  // shadow memory for each dlopen: the resident set grows ~1 MB per load
+  // without a leak. What this test guards, the descriptor freed with its
+  // library, is checked there by LeakSanitizer at exit instead.
+  GTEST_SKIP() << "resident-set growth is not measurable under AddressSanitizer";
+#endif
   // Plugins with long parameter tables (scripted_wrench, thrusters, the QP
   // allocator) leaked the most.
   const WorldSpec spec = LoadWorldFile(testing::SourceDir() + "/worlds/bluerov_closed_loop.world", {});
