@@ -8,7 +8,7 @@
       <  render, sysid
       <  sweep                  (above render)
       <  app
-    fuzz (the libFuzzer targets): the SDK, sim and sysid
+    fuzz (the libFuzzer targets): the SDK, sim, sysid and sweep
     examples (out-of-tree plugins): the SDK only
 
 A file may include its own layer and the layers below it, nothing else:
@@ -49,7 +49,7 @@ LAYERS = {
     "app": {"sdk", "sim", "render", "sysid", "sweep", "app"},
     "examples": {"sdk"},
     "python": {"sdk", "sim", "python"},
-    "fuzz": {"sdk", "sim", "sysid", "fuzz"},
+    "fuzz": {"sdk", "sim", "sysid", "sweep", "fuzz"},
 }
 # Top-level folders that are layers (the SDK is include/).
 FOLDER_LAYER = {"include": "sdk", "sim": "sim", "plugins": "plugins", "controllers": "controllers",
