@@ -465,8 +465,11 @@ TEST(SweepRun, RunsPastTheTimeoutAreStopped) {
   EXPECT_NE(r.err.find("[sweep] run 0000 failed (exit 143): " + note), std::string::npos) << r.err;
   std::ifstream in(plan + "/runs/0000/summary.json");
   EXPECT_EQ(nlohmann::json::parse(in)["status"], "interrupted");
-  EXPECT_GE(st["wall_seconds"].get<double>(), 1.0);
-  EXPECT_LT(st["wall_seconds"].get<double>(), 2.9);  // not the plugin's whole 3 s
+  // The timeout's clock starts when the sweep hands the run to its worker, the
+  // run's wall_seconds a little later, when the worker starts it (0.993 s was
+  // seen on a loaded machine): stopped near 1 s, not after the plugin's 3 s.
+  EXPECT_GE(st["wall_seconds"].get<double>(), 0.8);
+  EXPECT_LT(st["wall_seconds"].get<double>(), 2.9);
   // 0001 ran in the same worker, 0002 (hang) took it down with SIGKILL, 0003 in a new one.
   EXPECT_EQ(Status(plan, "0001")["exit_code"], 0);
   EXPECT_EQ(Status(plan, "0001")["worker_pid"], st["worker_pid"]);
