@@ -7,6 +7,7 @@
 #include <fstream>
 #include <set>
 #include <sstream>
+#include <system_error>
 
 #include <fathom/text.h>
 
@@ -218,11 +219,15 @@ SweepSpec Parse(tinyxml2::XMLDocument& doc, const std::string& path) {
   if (s.name.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-") != std::string::npos)
     r.Fail(root, "<sweep name>: expected a name of letters, digits, '_' or '-', got '" + s.name + "'");
   fs::path world = r.Required(root, "world");
-  if (world.is_relative()) world = fs::absolute(path).parent_path() / world;
+  std::error_code ec;
+  if (world.is_relative()) world = fs::absolute(path, ec).parent_path() / world;
   s.world = world.lexically_normal().string();
   s.world_line = root->GetLineNum();
-  if (!fs::is_regular_file(s.world))
-    r.Fail(root, "<sweep world>: world file not found: " + s.world + " (paths are relative to the sweep file)");
+  // The non-throwing overload: a name too long for the filesystem (a fuzz
+  // finding) is this error with the system's reason, not an internal error.
+  if (!fs::is_regular_file(s.world, ec))
+    r.Fail(root, "<sweep world>: world file not found: " + s.world + " (paths are relative to the sweep file" +
+                     (ec && ec != std::errc::no_such_file_or_directory ? "; " + ec.message() : std::string()) + ")");
   r.NoText(root);
 
   const std::vector<std::string> children = {"design", "set", "parameter", "replicates", "metric"};

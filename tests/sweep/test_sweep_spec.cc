@@ -124,6 +124,12 @@ TEST(SweepSpec, Refusals) {
   EXPECT_EQ(InputErrorOf([] { LoadSweepString("<sweep name=\"s\" world=\"a\">\n<design>", "/tmp/s.sweep"); }).substr(0, 30),
             "/tmp/s.sweep:2: malformed XML:");
   EXPECT_EQ(InputErrorOf([] { LoadSweepFile("/nonexistent/s.sweep"); }), "/nonexistent/s.sweep: cannot read the sweep file");
+  // A fuzz finding (fuzz_sweep): a world name longer than the filesystem
+  // allows threw std::filesystem's error ("internal error" in the CLI).
+  const std::string long_name = std::string(300, 'w') + ".world";
+  EXPECT_EQ(InputErrorOf([&] { LoadSweepString("<sweep name=\"s\" world=\"" + long_name + "\"/>", "/tmp/s.sweep"); }),
+            "/tmp/s.sweep:1: <sweep world>: world file not found: /tmp/" + long_name +
+                " (paths are relative to the sweep file; File name too long)");
 }
 
 }  // namespace
