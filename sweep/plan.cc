@@ -52,8 +52,7 @@ std::vector<Point> DesignPoints(const SweepSpec& s) {
         num[j] = RangeValues(p);
         for (double x : num[j]) text[j].push_back(FormatDouble(x));
       }
-      total *= text[j].size();
-      if (total > 10000000) throw InputError(s.file, p.line, "the grid has more than 10^7 points");
+      total *= text[j].size();  // bounded by MakePlan's PlannedRuns check (10^6 runs)
     }
     points.resize(total);
     for (size_t i = 0; i < total; ++i) {

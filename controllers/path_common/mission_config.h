@@ -55,7 +55,6 @@
 #include <fathom/plugin.hpp>
 
 #include <cmath>
-#include <cstdio>
 #include <limits>
 #include <set>
 #include <string>
@@ -162,12 +161,6 @@ inline std::vector<Element> PathElements(const Params& params) {
   }
   flush();
   return out;
-}
-
-inline std::string Meters(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.6g", v);
-  return buf;
 }
 
 inline Vec2 Point(const Element& el, const std::string& key, const Vec2& def, bool required = false) {
@@ -289,8 +282,8 @@ inline Mission ReadMission(const Params& params) {
     if (!(m.path.length() <= kMaxPathExtent) || !(start.norm() <= kMaxPathExtent))
       throw ParamError("path." + el.name, el.line,
                        "<" + el.name + ">: the path must start within 1000 km of the origin and be at most 1000 km "
-                       "long (here it starts " + detail::Meters(start.norm()) + " m away and is " +
-                       detail::Meters(m.path.length()) + " m long)");
+                       "long (here it starts " + FormatDouble(start.norm()) + " m away and is " +
+                       FormatDouble(m.path.length()) + " m long)");
   }
   if (params.Has("path.depth")) m.depth = params.Double("path.depth", 0.0);
 
@@ -320,7 +313,7 @@ inline Mission ReadMission(const Params& params) {
   params.Check(m.spacing > 0, "path_spacing", "a spacing > 0 m");
   params.Check(m.path.length() / m.spacing <= kMaxPathPoints, "path_spacing",
                "a spacing that gives at most 10^6 points of the path_xy polyline (the path is " +
-                   detail::Meters(m.path.length()) + " m long)");
+                   FormatDouble(m.path.length()) + " m long)");
   return m;
 }
 
