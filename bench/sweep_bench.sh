@@ -4,22 +4,23 @@
 #   1. 40 thesis missions (E6 lawnmower, improved SMC, 40 Latin-hypercube draws
 #      of its model error) with -j2 against -j1: the speed-up.
 #   2. fathom's own overhead per run of a 60 s world (worlds/default.world,
-#      N60 = 100 replicates, -j1), in CPU: N full runs against N runs of 1 ms
-#      and one run of 1 ms (the sweep's start), plan and collect; and in wall
-#      time against the runs' simulation wall time from their summary.json.
+#      sweeps of N = 10, 40, 100 replicates, -j1), in CPU: N full runs against
+#      N runs of 1 ms and one run of 1 ms (the sweep's start), plan and
+#      collect; and in wall time against the runs' simulation wall time from
+#      their summary.json.
 #   3. Slurm's overhead per array task: tests/integration/sweep_slurm_test.py
 #      --bench 10 (a single-node Slurm of its own; needs slurm-wlm and munge).
 #   4. the runner's own concurrency whatever the machine's load: 20 runs that
 #      sleep 0.25 s of wall time each, -j1 against -j2 and -j4.
 # Usage: bench/sweep_bench.sh     FATHOM=path/to/fathom (default build/bin/fathom),
-#        PARTS="1 2 3 4" (which measurements), N60=100 (runs of the 60 s world)
+#        PARTS="1 2 3 4" (which measurements), N60="10 40 100" (sweep sizes of the 60 s world)
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 FATHOM="${FATHOM:-$ROOT/build/bin/fathom}"
 PY=/usr/bin/python3
 TMP="$(mktemp -d /tmp/fathom_sweep_bench.XXXXXX)"
 trap 'rm -rf "$TMP"' EXIT
-N60="${N60:-100}"  # runs of the 60 s world
+N60="${N60:-10 40 100}"  # sweep sizes (runs) of the 60 s world
 echo "machine: $(nproc) CPUs, load average $(cut -d' ' -f1-3 /proc/loadavg)"
 
 want() { [[ " ${PARTS:-1 2 3 4} " == *" $1 "* ]]; }
@@ -47,50 +48,61 @@ for id in 0000 0017 0039; do cmp -s "$TMP/j1/runs/$id/rov.csv" "$TMP/j2/runs/$id
 fi
 
 if want 2; then
-# The same N60 runs of the 60 s world, full length and 1 ms long (everything of
-# a run but its simulation), and one 1 ms run (the sweep's own start). CPU
-# (user + sys of the sweep and its workers, /usr/bin/time) does not depend on
-# what else the machine runs; wall does.
-for kind in full zero one; do
-  n=$N60 set=""
-  [[ $kind != full ]] && set='<set path="physics.duration" value="0.001"/>'
-  [[ $kind == one ]] && n=1
-  cat >"$TMP/$kind.sweep" <<XML
-<sweep name="default60_$kind" world="$ROOT/worlds/default.world">
+# For each N in N60: the same N runs of the 60 s world, full length and 1 ms
+# long (everything of a run but its simulation), and one 1 ms run (the sweep's
+# own start), with plan and collect. CPU (user + sys of the command and all its
+# children, from wait4's rusage: microseconds, where /usr/bin/time rounds to
+# 10 ms) does not depend on what else the machine runs; wall does.
+cpu() {  # prints "wall cpu" (s) of the command
+  "$PY" -c '
+import os, sys, time
+t = time.monotonic(); pid = os.fork()
+if pid == 0:
+    os.execv(sys.argv[1], sys.argv[1:])
+_, status, ru = os.wait4(pid, 0)
+w = time.monotonic() - t
+if not os.WIFEXITED(status) or os.WEXITSTATUS(status): sys.exit(f"failed: {sys.argv[1:]}")
+print(f"{w:.4f} {ru.ru_utime + ru.ru_stime:.4f}")' "$@"
+}
+sweep_file() {  # KIND N: full or 1 ms runs of the default world, N replicates
+  local set=""
+  [[ $1 != full ]] && set='<set path="physics.duration" value="0.001"/>'
+  cat >"$TMP/$1$2.sweep" <<XML
+<sweep name="default60_$1" world="$ROOT/worlds/default.world">
   $set
-  <replicates count="$n" first_seed="1"/>
+  <replicates count="$2" first_seed="1"/>
   <metric name="x" path="vehicles.rov.final_state.x"/>
 </sweep>
 XML
-done
-cpu() { /usr/bin/time -f "%e %U %S" -o "$TMP/time" "$@" && awk '{printf "%s %.3f\n", $1, $2 + $3}' "$TMP/time"; }
-read -r w_plan c_plan < <(cpu "$FATHOM" sweep plan "$TMP/full.sweep" --out "$TMP/full" 2>/dev/null)
-read -r w_full c_full < <(cpu "$FATHOM" sweep run "$TMP/full" -j 1 --quiet)
-read -r w_coll c_coll < <(cpu "$FATHOM" sweep collect "$TMP/full" 2>/dev/null)
-"$FATHOM" sweep plan "$TMP/zero.sweep" --out "$TMP/zero" 2>/dev/null
-"$FATHOM" sweep plan "$TMP/one.sweep" --out "$TMP/one" 2>/dev/null
-read -r w_zero c_zero < <(cpu "$FATHOM" sweep run "$TMP/zero" -j 1 --quiet)
+}
+sweep_file zero 1
+"$FATHOM" sweep plan "$TMP/zero1.sweep" --out "$TMP/one" 2>/dev/null
 read -r w_one c_one < <(cpu "$FATHOM" sweep run "$TMP/one" -j 1 --quiet)
-"$PY" - "$TMP/full" <<PYEOF
+echo "2. 60 s world (worlds/default.world), -j1; CPU = user+sys of the command and its workers (wait4); one sweep of one 1 ms run: ${c_one}s CPU"
+for n in $N60; do
+  sweep_file full "$n"; sweep_file zero "$n"
+  read -r w_plan c_plan < <(cpu "$FATHOM" sweep plan "$TMP/full$n.sweep" --out "$TMP/full$n" 2>/dev/null)
+  read -r w_full c_full < <(cpu "$FATHOM" sweep run "$TMP/full$n" -j 1 --quiet)
+  read -r w_coll c_coll < <(cpu "$FATHOM" sweep collect "$TMP/full$n" 2>/dev/null)
+  "$FATHOM" sweep plan "$TMP/zero$n.sweep" --out "$TMP/zero$n" 2>/dev/null
+  read -r w_zero c_zero < <(cpu "$FATHOM" sweep run "$TMP/zero$n" -j 1 --quiet)
+  "$PY" - "$TMP/full$n" <<PYEOF
 import glob, json, sys
 d = sys.argv[1]
-n = $N60
-sim_wall = sum(json.load(open(p))["wall_seconds"] for p in glob.glob(d + "/runs/*/summary.json")) / n
-sim_cpu = ($c_full - $c_zero) / n             # a run's simulation
-per_run = ($c_zero - $c_one) / (n - 1)        # a run's everything else, in a warm worker
-start = $c_one - per_run                      # the sweep's start (exec, plugins, the first worker)
-plan, collect = $c_plan / n, $c_coll / n
-total = per_run + (start + $c_plan + $c_coll) / n
-print(f"2. 60 s world (worlds/default.world), {n} runs -j1, CPU (user+sys, /usr/bin/time): simulation "
-      f"{sim_cpu * 1000:.1f} ms per run; fathom's own cost per run {per_run * 1000:.2f} ms = "
-      f"{100 * per_run / sim_cpu:.1f} % (world load, compile, logs, summary, status, in the worker); "
-      f"once per sweep: start {start * 1000:.0f} ms, plan {$c_plan * 1000:.0f} ms, collect {$c_coll * 1000:.0f} ms; "
-      f"all of it over {n} runs: {total * 1000:.2f} ms per run = {100 * total / sim_cpu:.1f} %")
-print(f"   wall: run -j1 {$w_full:.2f} s, the runs' simulation {sim_wall * n:.2f} s (summary.json): "
-      f"{($w_full - sim_wall * n) * 1000 / n:.1f} ms per run = {100 * ($w_full - sim_wall * n) / (sim_wall * n):.1f} %; "
-      f"with plan and collect {($w_plan + $w_full + $w_coll - sim_wall * n) * 1000 / n:.1f} ms per run = "
-      f"{100 * ($w_plan + $w_full + $w_coll - sim_wall * n) / (sim_wall * n):.1f} %")
+n = $n
+sim_wall = sum(json.load(open(p))["wall_seconds"] for p in glob.glob(d + "/runs/*/summary.json"))
+sim_cpu = ($c_full - $c_zero) / n                         # a run's simulation
+per_run = ($c_zero - $c_one) / (n - 1) if n > 1 else 0.0  # a run's everything else, in a warm worker
+start = $c_one - per_run                                  # the sweep's start (exec, plugins, the first worker)
+own = $c_plan + $c_zero + $c_coll                         # plan, run and collect of N runs, minus their simulation
+wall_own = $w_plan + $w_full + $w_coll - sim_wall
+print(f"   N = {n:3d}: simulation {sim_cpu * 1000:.1f} ms CPU per run; fathom's own per run {per_run * 1000:.2f} ms = "
+      f"{100 * per_run / sim_cpu:.1f} %; once per sweep: start {start * 1000:.0f}, plan {$c_plan * 1000:.0f}, "
+      f"collect {$c_coll * 1000:.0f} ms; all of it (plan + run + collect): CPU {own * 1000 / n:.2f} ms per run = "
+      f"{100 * own / (n * sim_cpu):.1f} %, wall {wall_own * 1000 / n:.1f} ms per run = {100 * wall_own / sim_wall:.1f} % "
+      f"(run only {100 * ($w_full - sim_wall) / sim_wall:.1f} %; load {open('/proc/loadavg').read().split()[0]})")
 PYEOF
+done
 fi
 
 if want 4; then
