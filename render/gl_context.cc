@@ -52,9 +52,9 @@ const OsMesaApi& OsMesa() {
       void* sym = dlsym(lib, name);
       if (!sym) {
         const char* err = dlerror();
+        const std::string reason = err ? std::string(" (") + err + ")" : std::string();  // before dlclose frees it
         dlclose(lib);
-        throw InputError("cannot use " + path + " as " + what + ": it has no " + name +
-                         (err ? std::string(" (") + err + ")" : std::string()));
+        throw InputError("cannot use " + path + " as " + what + ": it has no " + name + reason);
       }
       fn = reinterpret_cast<std::remove_reference_t<decltype(fn)>>(sym);
     };

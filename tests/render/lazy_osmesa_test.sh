@@ -64,7 +64,7 @@ bad() {  # NAME EXPECTED-TEXT...
   ls -d "$tmp"/out_"$name"* >/dev/null 2>&1 && fail "$name: a partial output folder was created"
   echo "ok: $name: $(cat "$tmp/$name.err")"
 }
-mkdir "$tmp/garbage" && echo "not a library" >"$tmp/garbage/$soname"
+mkdir "$tmp/garbage" && yes "not a shared library" | head -c 8192 >"$tmp/garbage/$soname"
 bad garbage "fathom: error: cannot load $soname (Mesa's off-screen OpenGL" "$tmp/garbage/$soname" "invalid ELF header"
 # A real library, but not OSMesa: zlib.
 mkdir "$tmp/notosmesa" && cp "$(ldd "$fathom" | awk '/libz\.so/ {print $3}')" "$tmp/notosmesa/$soname" || fail "copy zlib"
