@@ -58,7 +58,8 @@ PluginInstance::PluginInstance(const Model& model, const PluginModel& plugin, Pl
       vehicle_(plugin.vehicle >= 0 ? &model.vehicles()[static_cast<size_t>(plugin.vehicle)] : nullptr),
       env_(env),
       desc_(plugin.library->desc),
-      label_(plugin.Label(vehicle_ ? vehicle_->spec.name : std::string())) {
+      label_(plugin.Label(vehicle_ ? vehicle_->spec.name : std::string())),
+      due_magic_(UINT64_MAX / plugin.period + 1) {
   std::memset(&host_, 0, sizeof host_);
   host_.struct_size = sizeof host_;
   host_.ctx = this;
@@ -242,6 +243,7 @@ double* PluginInstance::SignalCb(void* ctx, const char* name, int32_t size) {
     return nullptr;
   }
   double* p = bus->Get(n, size);
+  if (p) self->signals_.emplace_back(p, size);
   if (n == FATHOM_SIG_POTENTIAL && self->plugin_.vehicle >= 0) self->publishes_potential_ = true;
   if (!p)
     self->AddError(nullptr, 0,

@@ -58,6 +58,7 @@ RigidBody::RigidBody(const VehicleModel& model, btDiscreteDynamicsWorld* world, 
   T_base_com.linear() = R_base_p;
   T_base_com.translation() = model.com;
   T_com_base_ = T_base_com.inverse();
+  T_base_com_ = T_com_base_.inverse();
 
   const Eigen::Matrix3d& F = frames::FrdFromFlu();
   r_g_frd_ = F * model.com;
@@ -112,6 +113,7 @@ void RigidBody::DisableContacts() {
 }
 
 void RigidBody::MakePlanar() {
+  Sync();
   // Bullet's factors are world-frame: no vertical motion, rotation about the vertical only.
   body_->setLinearFactor(btVector3(1, 1, 0));
   body_->setAngularFactor(btVector3(0, 0, 1));
@@ -121,6 +123,7 @@ void RigidBody::MakePlanar() {
 
 void RigidBody::ProjectPlanar() {
   if (!planar_) return;
+  Sync();
   const Eigen::Isometry3d T_w_base = Eg(body_->getWorldTransform()) * T_com_base_;
   const Eigen::Matrix3d R = T_w_base.linear();
   const double yaw = std::atan2(R(1, 0), R(0, 0));  // heading of base x in the ENU plane
@@ -154,6 +157,7 @@ btTransform Get(const TransformNumbers& n) {
 }  // namespace
 
 void RigidBody::SaveState(StateWriter& out) const {
+  Sync();
   out(Put(body_->getWorldTransform()), Put(body_->getInterpolationWorldTransform()), Put(body_->getLinearVelocity()),
       Put(body_->getAngularVelocity()), Put(body_->getInterpolationLinearVelocity()),
       Put(body_->getInterpolationAngularVelocity()));
@@ -164,6 +168,7 @@ bool RigidBody::LoadState(StateReader& in) {
   Numbers v, w, v_interp, w_interp;
   in(T, T_interp, v, w, v_interp, w_interp);
   if (!in.ok()) return false;
+  pending_ = false;  // everything WritePose would have set is set here
   // setCenterOfMassTransform also refreshes the world inertia Bullet integrates with.
   body_->setCenterOfMassTransform(Get(T));
   body_->setInterpolationWorldTransform(Get(T_interp));
@@ -176,17 +181,17 @@ bool RigidBody::LoadState(StateReader& in) {
 }
 
 Eigen::Matrix3d RigidBody::AttitudeNed() const {
-  const Eigen::Isometry3d T_w_base = Eg(body_->getWorldTransform()) * T_com_base_;
+  const Eigen::Isometry3d T_w_base = Eg(ComTransform()) * T_com_base_;
   return frames::NedFrdFromEnuFlu(T_w_base.linear());
 }
 
 void RigidBody::ReadPose(Eigen::Vector3d* p_ned, Eigen::Matrix3d* R_ned_frd, Vector6d* nu) const {
-  const Eigen::Isometry3d T_w_com = Eg(body_->getWorldTransform());
+  const Eigen::Isometry3d T_w_com = Eg(ComTransform());
   const Eigen::Isometry3d T_w_base = T_w_com * T_com_base_;
   *R_ned_frd = frames::NedFrdFromEnuFlu(T_w_base.linear());
   *p_ned = frames::EnuToNed(T_w_base.translation());
-  const Eigen::Vector3d w_enu = Eg(body_->getAngularVelocity());
-  const Eigen::Vector3d v_com_enu = Eg(body_->getLinearVelocity());
+  const Eigen::Vector3d w_enu = Eg(AngularVelocity());
+  const Eigen::Vector3d v_com_enu = Eg(LinearVelocity());
   const Eigen::Vector3d w_frd = R_ned_frd->transpose() * frames::EnuToNed(w_enu);
   nu->head<3>() = R_ned_frd->transpose() * frames::EnuToNed(v_com_enu) - w_frd.cross(r_g_frd_);
   nu->tail<3>() = w_frd;
@@ -196,11 +201,20 @@ void RigidBody::WritePose(const Eigen::Vector3d& p_ned, const Eigen::Matrix3d& R
   Eigen::Isometry3d T_w_base = Eigen::Isometry3d::Identity();
   T_w_base.linear() = frames::EnuFluFromNedFrd(R_ned_frd);
   T_w_base.translation() = frames::NedToEnu(p_ned);
-  // setCenterOfMassTransform also refreshes the world inertia.
-  body_->setCenterOfMassTransform(Bt(Eigen::Isometry3d(T_w_base * T_com_base_.inverse())));
+  pending_T_ = Bt(Eigen::Isometry3d(T_w_base * T_base_com_));
   const Eigen::Vector3d v = nu.head<3>(), w = nu.tail<3>();
-  body_->setLinearVelocity(Bt(frames::NedToEnu(R_ned_frd * (v + w.cross(r_g_frd_)))));
-  body_->setAngularVelocity(Bt(frames::NedToEnu(R_ned_frd * w)));
+  pending_v_ = Bt(frames::NedToEnu(R_ned_frd * (v + w.cross(r_g_frd_))));
+  pending_w_ = Bt(frames::NedToEnu(R_ned_frd * w));
+  pending_ = true;
+}
+
+void RigidBody::Sync() const {
+  if (!pending_) return;
+  pending_ = false;
+  // setCenterOfMassTransform also refreshes the world inertia.
+  body_->setCenterOfMassTransform(pending_T_);
+  body_->setLinearVelocity(pending_v_);
+  body_->setAngularVelocity(pending_w_);
   body_->setInterpolationLinearVelocity(body_->getLinearVelocity());
   body_->setInterpolationAngularVelocity(body_->getAngularVelocity());
 }
@@ -209,17 +223,22 @@ void RigidBody::ReadState(double s[12]) const {
   Eigen::Vector3d p_ned;
   Eigen::Matrix3d R_ned_frd;
   Vector6d nu;
-  ReadPose(&p_ned, &R_ned_frd, &nu);
-  const Eigen::Vector3d rpy = frames::RpyFromRotation(R_ned_frd);
+  ReadState(s, &p_ned, &R_ned_frd, &nu);
+}
+
+void RigidBody::ReadState(double s[12], Eigen::Vector3d* p_ned, Eigen::Matrix3d* R_ned_frd, Vector6d* nu) const {
+  ReadPose(p_ned, R_ned_frd, nu);
+  const Eigen::Vector3d rpy = frames::RpyFromRotation(*R_ned_frd);
   for (int i = 0; i < 3; ++i) {
-    s[i] = p_ned[i];
+    s[i] = (*p_ned)[i];
     s[3 + i] = rpy[i];
-    s[6 + i] = nu[i];
-    s[9 + i] = nu[3 + i];
+    s[6 + i] = (*nu)[i];
+    s[9 + i] = (*nu)[3 + i];
   }
 }
 
 void RigidBody::ApplyAcceleration(const Vector6d& nu_dot, const Vector6d& nu) {
+  Sync();
   const Eigen::Vector3d v = nu.head<3>(), w = nu.tail<3>();
   const Eigen::Vector3d vd = nu_dot.head<3>(), wd = nu_dot.tail<3>();
   // Inertial acceleration of the CoM, in body axes.

@@ -41,6 +41,8 @@ class RigidBody {
 
   // x y z roll pitch yaw u v w p q r of the body origin (NED / FRD).
   void ReadState(double state[12]) const;
+  // The same, and the pose it comes from (what ReadPose gives).
+  void ReadState(double state[12], Eigen::Vector3d* p_ned, Eigen::Matrix3d* R_ned_frd, Vector6d* nu) const;
   // R_NED_FRD of the current pose.
   Eigen::Matrix3d AttitudeNed() const;
   // The body origin's pose and velocity: position NED, attitude R_NED_FRD,
@@ -48,7 +50,14 @@ class RigidBody {
   void ReadPose(Eigen::Vector3d* p_ned, Eigen::Matrix3d* R_ned_frd, Vector6d* nu) const;
   // Puts the body at that pose and velocity (fathom's own integrator, RK4:
   // Bullet then holds the state for collision detection and the next step).
+  // Lazily: the Bullet transform and velocities are computed here, and given
+  // to Bullet by Sync, which everything that reads Bullet's copy calls first
+  // (ReadPose reads them as they are). A free-floating vehicle integrated by
+  // RK4 alone never needs them in Bullet: no Bullet step, no broad phase.
   void WritePose(const Eigen::Vector3d& p_ned, const Eigen::Matrix3d& R_ned_frd, const Vector6d& nu);
+  // Puts a pose WritePose left pending into Bullet (the calls WritePose made
+  // before it was lazy, in the same order: the same Bullet state).
+  void Sync() const;
   // Make the coming Bullet step realise nu_dot (body FRD at the origin), given
   // the current nu.
   void ApplyAcceleration(const Vector6d& nu_dot, const Vector6d& nu);
@@ -76,14 +85,27 @@ class RigidBody {
   double mass() const { return mass_; }
   const Eigen::Vector3d& cog_frd() const { return r_g_frd_; }
   const Eigen::Matrix3d& inertia_cog_frd() const { return inertia_cog_frd_; }
-  btRigidBody* body() { return body_.get(); }
+  btRigidBody* body() {
+    Sync();
+    return body_.get();
+  }
 
  private:
   btDiscreteDynamicsWorld* world_;
   std::vector<std::unique_ptr<btCollisionShape>> children_;
   std::unique_ptr<btCompoundShape> compound_;
   std::unique_ptr<btRigidBody> body_;
+  // The centre-of-mass transform and velocities (ENU) of the body: Bullet's,
+  // or WritePose's while they are pending.
+  const btTransform& ComTransform() const { return pending_ ? pending_T_ : body_->getWorldTransform(); }
+  const btVector3& LinearVelocity() const { return pending_ ? pending_v_ : body_->getLinearVelocity(); }
+  const btVector3& AngularVelocity() const { return pending_ ? pending_w_ : body_->getAngularVelocity(); }
+
   Eigen::Isometry3d T_com_base_;  // base_link pose in the principal CoM frame
+  Eigen::Isometry3d T_base_com_;  // T_com_base_.inverse(), formed once
+  mutable bool pending_ = false;  // WritePose's pose is not in Bullet yet
+  btTransform pending_T_;
+  btVector3 pending_v_, pending_w_;
   bool planar_ = false;
   double planar_height_ = 0.0;    // base_link z (ENU) held by the planar mode
   double mass_;

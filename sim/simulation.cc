@@ -73,7 +73,7 @@ struct Simulation::VehicleRun {
   // actuator (or tau) wrench, then the world's environment plugins, then this
   // vehicle's. `c` is each one's contribution at the current step or stage.
   struct Source {
-    PluginInstance* plugin = nullptr;  // nullptr: actuators
+    PluginCall* call = nullptr;  // nullptr: actuators
     bool staged = false;               // evaluated at every RK4 stage
     double c[6] = {0, 0, 0, 0, 0, 0};
   };
@@ -83,14 +83,18 @@ struct Simulation::VehicleRun {
   // the wrench they start from (tau without actuators, else zero, plus any
   // world actuator). Used only when some actuator is staged.
   struct Actuator {
-    PluginInstance* plugin = nullptr;
+    PluginCall* call = nullptr;
     bool staged = false;
     double c[6] = {0, 0, 0, 0, 0, 0};
   };
   std::vector<Actuator> actuators;
   bool actuators_staged = false;
   double actuator_base[6] = {0, 0, 0, 0, 0, 0};
+  // This vehicle's plugins of each kind (phase), in order.
+  std::vector<PluginCall*> phase[FATHOM_KIND_ENVIRONMENT + 1];
   EnergyLedger ledger;
+  // The attitude of the state the step starts from (read with it; RK4's q0).
+  Eigen::Matrix3d R0;
   // One RK4 step: the start (p0, q0 = R_NED_FRD as w x y z, nu0), the stage
   // state, the weighted sum of the stage derivatives, and the bus signals the
   // stages overwrite (put back afterwards).
@@ -120,6 +124,24 @@ struct Simulation::VehicleRun {
   double* thruster_cmd = nullptr;
 
   const std::string& name() const { return entry->spec.name; }
+};
+
+// One plugin instance in the call table, with the outputs checked after each
+// of its calls: the signals its kind writes that it holds (a plugin writes a
+// bus signal only through the pointer the host gave it), found once after
+// configure (again if it asks for another signal later).
+struct Simulation::PluginCall {
+  PluginInstance* plugin = nullptr;
+  struct Output {
+    const double* x;
+    int n;
+    const char* signal;
+    const char* const* names;  // nullptr: components by index
+    const VehicleRun* vehicle;
+    bool at_stages;  // also after a stage evaluation (not M_A: held over the step)
+  };
+  std::vector<Output> outputs;
+  size_t signals_seen = 0;  // plugin->signals().size() when `outputs` were found
 };
 
 // What plugin instances reach of this simulation.
@@ -247,6 +269,15 @@ void Simulation::Build(bool echo_warnings) {
     for (auto& p : v->plugins)
       if (p->kind() != FATHOM_KIND_ACTUATOR) p->Configure();
   }
+  // The call table, in the order the phases run them.
+  const auto add_call = [&](PluginInstance* p, std::vector<PluginCall*>* phase) {
+    calls_.push_back(std::make_unique<PluginCall>());
+    calls_.back()->plugin = p;
+    if (p->kind() >= FATHOM_KIND_SENSOR && p->kind() <= FATHOM_KIND_ENVIRONMENT) phase[p->kind()].push_back(calls_.back().get());
+  };
+  for (auto& p : world_plugins_) add_call(p.get(), world_phase_);
+  for (auto& v : vehicles_)
+    for (auto& p : v->plugins) add_call(p.get(), v->phase);
   StateWriter out(&configured_buses_);
   world_bus_->Save(out);
   for (const auto& v : vehicles_) v->bus.Save(out);
@@ -255,9 +286,10 @@ void Simulation::Build(bool echo_warnings) {
   for (auto& v : vehicles_) {
     std::vector<EnergyLedger::Source> roles{{"actuators", EnergyLedger::Role::kActuators}};
     v->sources.assign(1, VehicleRun::Source{});
-    const auto add = [&](PluginInstance* p) {
+    const auto add = [&](PluginCall* c) {
+      PluginInstance* p = c->plugin;
       VehicleRun::Source src;
-      src.plugin = p;
+      src.call = c;
       src.staged = spec().integrator == WorldSpec::Integrator::kRk4 && p->evaluated_at_stages();
       v->sources.push_back(src);
       const bool mine = p->plugin().vehicle >= 0;
@@ -266,15 +298,12 @@ void Simulation::Build(bool echo_warnings) {
                                                   ? EnergyLedger::Role::kDamping
                                                   : EnergyLedger::Role::kDisturbance});
     };
-    for (auto& p : world_plugins_)
-      if (p->kind() == FATHOM_KIND_ENVIRONMENT) add(p.get());
-    for (auto& p : v->plugins)
-      if (p->kind() == FATHOM_KIND_ENVIRONMENT) add(p.get());
-    for (auto& p : v->plugins) {
-      if (p->kind() != FATHOM_KIND_ACTUATOR) continue;
+    for (PluginCall* c : world_phase_[FATHOM_KIND_ENVIRONMENT]) add(c);
+    for (PluginCall* c : v->phase[FATHOM_KIND_ENVIRONMENT]) add(c);
+    for (PluginCall* c : v->phase[FATHOM_KIND_ACTUATOR]) {
       VehicleRun::Actuator a;
-      a.plugin = p.get();
-      a.staged = spec().integrator == WorldSpec::Integrator::kRk4 && p->evaluated_at_stages();
+      a.call = c;
+      a.staged = spec().integrator == WorldSpec::Integrator::kRk4 && c->plugin->evaluated_at_stages();
       v->actuators_staged = v->actuators_staged || a.staged;
       v->actuators.push_back(a);
     }
@@ -283,6 +312,7 @@ void Simulation::Build(bool echo_warnings) {
     v->cmd = v->cmd_size > 0 ? v->bus.Get("thruster_cmd", v->cmd_size) : nullptr;
     v->ledger = EnergyLedger(std::move(roles));
   }
+  for (auto& c : calls_) FindOutputs(*c);
 }
 
 Simulation::~Simulation() {
@@ -496,10 +526,10 @@ void Simulation::CheckFinite(const VehicleRun& v) const {
 
 void Simulation::RunPhase(int kind) {
   const double t = time();
-  for (auto& p : world_plugins_)
-    if (p->kind() == kind && p->Due(step_)) {
-      p->Step(t, step_);
-      CheckOutputs(*p, t);
+  for (PluginCall* c : world_phase_[kind])
+    if (c->plugin->Due(step_)) {
+      c->plugin->Step(t, step_);
+      CheckOutputs(*c, t);
     }
   if (kind == FATHOM_KIND_CONTROLLER && controller_hook_) controller_hook_(t, step_);
   for (auto& v : vehicles_) {
@@ -508,27 +538,25 @@ void Simulation::RunPhase(int kind) {
       std::memcpy(v->actuator_base, v->wrench, sizeof v->actuator_base);
       for (auto& a : v->actuators) {
         std::memcpy(v->before, v->wrench, sizeof v->before);
-        if (a.plugin->Due(step_)) {
-          a.plugin->Step(t, step_);
-          CheckOutputs(*a.plugin, t);
+        if (a.call->plugin->Due(step_)) {
+          a.call->plugin->Step(t, step_);
+          CheckOutputs(*a.call, t);
         }
         for (int k = 0; k < 6; ++k) a.c[k] = v->wrench[k] - v->before[k];
       }
       continue;
     }
-    for (auto& p : v->plugins)
-      if (p->kind() == kind && p->Due(step_)) {
-        p->Step(t, step_);
-        CheckOutputs(*p, t);
-        if (kind == FATHOM_KIND_CONTROLLER) p->WarnUnownedOutput(t);
+    for (PluginCall* c : v->phase[kind])
+      if (c->plugin->Due(step_)) {
+        c->plugin->Step(t, step_);
+        CheckOutputs(*c, t);
+        if (kind == FATHOM_KIND_CONTROLLER) c->plugin->WarnUnownedOutput(t);
       }
     if (kind == FATHOM_KIND_CONTROLLER) {
       // Owned DOFs of every controller into "tau" (zero-order hold between updates).
-      for (auto& p : v->plugins) {
-        if (p->kind() != FATHOM_KIND_CONTROLLER) continue;
+      for (const PluginCall* c : v->phase[FATHOM_KIND_CONTROLLER])
         for (int k = 0; k < 6; ++k)
-          if (p->owned()[k]) v->tau[k] = p->wrench_out()[k];
-      }
+          if (c->plugin->owned()[k]) v->tau[k] = c->plugin->wrench_out()[k];
       // Then the host-side ideal controller's DOFs, over the plugins'.
       for (int k = 0; k < 6; ++k)
         if (v->ext_owned[k]) v->tau[k] = v->ext_tau[k];
@@ -544,7 +572,7 @@ bool Simulation::Step() {
   time_ = time();
   const bool last = step_ == total;
   for (auto& v : vehicles_) {
-    v->body->ReadState(v->state);
+    v->body->ReadState(v->state, &v->p0, &v->R0, &v->nu0);
     if (v->entry->spec.planar) {
       // ProjectPlanar keeps the body on its plane after every step; the
       // planar state is exactly level at its depth.
@@ -612,7 +640,10 @@ bool Simulation::Step() {
   // MarkContacts' broad phase at the new poses.
   bool any_euler = false;
   for (const auto& v : vehicles_) any_euler = any_euler || !v->rk4;
-  if (any_euler) physics_->world()->stepSimulation(h, 0);
+  if (any_euler) {
+    SyncBodies();
+    physics_->world()->stepSimulation(h, 0);
+  }
   for (auto& v : vehicles_) {
     // RK4 vehicles: their state is fathom's (Bullet, if it stepped, moved them without forces).
     if (v->rk4) v->body->WritePose(v->p, frames::RotationFromQuaternion(v->q), v->nu);
@@ -643,52 +674,67 @@ math::Vector6d Simulation::Acceleration(const VehicleRun& v, const math::Vector6
   return nu_dot;
 }
 
-void Simulation::CheckOutputs(const PluginInstance& p, double t, const char* when) const {
+void Simulation::FindOutputs(PluginCall& c) const {
+  const PluginInstance& p = *c.plugin;
+  c.outputs.clear();
+  c.signals_seen = p.signals().size();
+  const auto add = [&](const VehicleRun& v, const double* x, int n, const char* signal, const char* const* names,
+                       bool at_stages) {
+    for (const auto& held : p.signals())
+      if (held.first == x) {
+        c.outputs.push_back({x, n, signal, names, &v, at_stages});
+        return;
+      }
+  };
+  // A vehicle plugin writes only its vehicle's signals; a world plugin may write any.
+  const size_t first = p.plugin().vehicle >= 0 ? static_cast<size_t>(p.plugin().vehicle) : 0;
+  const size_t last = p.plugin().vehicle >= 0 ? first + 1 : vehicles_.size();
+  for (size_t i = first; i < last; ++i) {
+    const VehicleRun& v = *vehicles_[i];
+    switch (p.kind()) {
+      case FATHOM_KIND_SENSOR: add(v, v.state_meas, FATHOM_STATE_SIZE, "state_meas", kStateNames.data(), true); break;
+      case FATHOM_KIND_GUIDANCE:
+        add(v, v.ref, FATHOM_STATE_SIZE, "ref", kStateNames.data(), true);
+        add(v, v.ref_dot, FATHOM_STATE_SIZE, "ref_dot", kStateNames.data(), true);
+        break;
+      case FATHOM_KIND_ALLOCATOR:
+        if (v.cmd) add(v, v.cmd, v.cmd_size, "thruster_cmd", nullptr, true);
+        break;
+      case FATHOM_KIND_ACTUATOR: add(v, v.wrench, 6, "wrench", marine::kWrenchNames.data(), true); break;
+      case FATHOM_KIND_ENVIRONMENT:
+        add(v, v.wrench, 6, "wrench", marine::kWrenchNames.data(), true);
+        add(v, v.current, 6, "current", nullptr, true);
+        add(v, v.added_mass, 36, "added_mass", nullptr, false);  // stages hold M_A
+        break;
+      default: break;
+    }
+  }
+}
+
+void Simulation::CheckOutputs(PluginCall& c, double t, const char* when) {
+  const PluginInstance& p = *c.plugin;
   const auto fail = [&](const std::string& where, double x) {
     char buf[96];
     std::snprintf(buf, sizeof buf, " at t=%.9g s", t);
     throw PluginRuntimeError(spec().path + ": " + p.Label() + " wrote " + (std::isnan(x) ? "NaN" : "an infinite value") +
                              " to " + where + when + buf + " (every plugin output must be finite)");
   };
-  const auto report = [&](const VehicleRun& v, const double* x, int n, const char* signal, const char* const* names) {
-    for (int i = 0; i < n; ++i)
-      if (!std::isfinite(x[i]))
-        fail(std::string(signal) + " " + (names ? names[i] : std::to_string(i)) + " of vehicle '" + v.name() + "'",
-             x[i]);
-  };
-  // The common case (all finite) inline; the message only when something is not.
-  const auto check = [&](const VehicleRun& v, const double* x, int n, const char* signal, const char* const* names) {
-    if (!AllFinite(x, n)) report(v, x, n, signal, names);
-  };
-  const int kind = p.kind();
-  if (kind == FATHOM_KIND_CONTROLLER) {
+  if (p.kind() == FATHOM_KIND_CONTROLLER) {
     for (int k = 0; k < 6; ++k)
       if (p.owned()[k] && !std::isfinite(p.wrench_out()[k]))
         fail(std::string("its wrench ") + marine::kWrenchNames[k], p.wrench_out()[k]);
     return;
   }
-  // A vehicle plugin writes only its vehicle's signals; a world plugin may write any.
-  const size_t first = p.plugin().vehicle >= 0 ? static_cast<size_t>(p.plugin().vehicle) : 0;
-  const size_t last = p.plugin().vehicle >= 0 ? first + 1 : vehicles_.size();
-  for (size_t i = first; i < last; ++i) {
-    const auto& v = vehicles_[i];
-    switch (kind) {
-      case FATHOM_KIND_SENSOR: check(*v, v->state_meas, FATHOM_STATE_SIZE, "state_meas", kStateNames.data()); break;
-      case FATHOM_KIND_GUIDANCE:
-        check(*v, v->ref, FATHOM_STATE_SIZE, "ref", kStateNames.data());
-        check(*v, v->ref_dot, FATHOM_STATE_SIZE, "ref_dot", kStateNames.data());
-        break;
-      case FATHOM_KIND_ALLOCATOR:
-        if (v->cmd) check(*v, v->cmd, v->cmd_size, "thruster_cmd", nullptr);
-        break;
-      case FATHOM_KIND_ACTUATOR: check(*v, v->wrench, 6, "wrench", marine::kWrenchNames.data()); break;
-      case FATHOM_KIND_ENVIRONMENT:
-        check(*v, v->wrench, 6, "wrench", marine::kWrenchNames.data());
-        check(*v, v->current, 6, "current", nullptr);
-        if (!*when) check(*v, v->added_mass, 36, "added_mass", nullptr);  // stages hold M_A
-        break;
-      default: break;
-    }
+  if (c.signals_seen != p.signals().size()) FindOutputs(c);  // it asked for a signal after configure
+  const bool at_step = *when == '\0';
+  for (const PluginCall::Output& o : c.outputs) {
+    // The common case (all finite) inline; the message only when something is not.
+    if (!(at_step || o.at_stages) || AllFinite(o.x, o.n)) continue;
+    for (int i = 0; i < o.n; ++i)
+      if (!std::isfinite(o.x[i]))
+        fail(std::string(o.signal) + " " + (o.names ? o.names[i] : std::to_string(i)) + " of vehicle '" +
+                 o.vehicle->name() + "'",
+             o.x[i]);
   }
 }
 
@@ -711,8 +757,8 @@ void Simulation::RunEnvironment(double t, int stage) {
       std::memcpy(v->wrench, v->actuator_base, sizeof v->actuator_base);
       for (const auto& a : v->actuators) {
         if (a.staged) {
-          a.plugin->Evaluate(t, step_, stage);
-          CheckOutputs(*a.plugin, t, " in a stage evaluation");
+          a.call->plugin->Evaluate(t, step_, stage);
+          CheckOutputs(*a.call, t, " in a stage evaluation");
         } else {
           for (int k = 0; k < 6; ++k) v->wrench[k] += a.c[k];
         }
@@ -722,13 +768,13 @@ void Simulation::RunEnvironment(double t, int stage) {
       std::memcpy(v->wrench, v->sources[0].c, sizeof v->sources[0].c);
     }
   }
-  const auto run = [&](PluginInstance& p) {
+  const auto run = [&](PluginCall& c) {
     if (at_step) {
-      p.Step(t, step_);
-      CheckOutputs(p, t);
+      c.plugin->Step(t, step_);
+      CheckOutputs(c, t);
     } else {
-      p.Evaluate(t, step_, stage);
-      CheckOutputs(p, t, " in a stage evaluation");
+      c.plugin->Evaluate(t, step_, stage);
+      CheckOutputs(c, t, " in a stage evaluation");
     }
   };
   // Source i of v after p ran (fresh) or held.
@@ -742,13 +788,12 @@ void Simulation::RunEnvironment(double t, int stage) {
     }
   };
   size_t j = 1;  // the first world plugin's source
-  for (auto& p : world_plugins_) {
-    if (p->kind() != FATHOM_KIND_ENVIRONMENT) continue;
+  for (PluginCall* c : world_phase_[FATHOM_KIND_ENVIRONMENT]) {
     // A stage happens only with an RK4 vehicle, so vehicles_[0] exists then.
-    const bool fresh = at_step ? p->Due(step_) : vehicles_[0]->sources[j].staged;
+    const bool fresh = at_step ? c->plugin->Due(step_) : vehicles_[0]->sources[j].staged;
     for (auto& v : vehicles_)
       if (active(*v)) std::memcpy(v->before, v->wrench, sizeof v->before);
-    if (fresh) run(*p);
+    if (fresh) run(*c);
     for (auto& v : vehicles_)
       if (active(*v)) account(*v, j, fresh);
     ++j;
@@ -756,11 +801,10 @@ void Simulation::RunEnvironment(double t, int stage) {
   for (auto& v : vehicles_) {
     if (!active(*v)) continue;
     size_t i = j;
-    for (auto& p : v->plugins) {
-      if (p->kind() != FATHOM_KIND_ENVIRONMENT) continue;
-      const bool fresh = at_step ? p->Due(step_) : v->sources[i].staged;
+    for (PluginCall* c : v->phase[FATHOM_KIND_ENVIRONMENT]) {
+      const bool fresh = at_step ? c->plugin->Due(step_) : v->sources[i].staged;
       std::memcpy(v->before, v->wrench, sizeof v->before);
-      if (fresh) run(*p);
+      if (fresh) run(*c);
       account(*v, i, fresh);
       ++i;
     }
@@ -790,9 +834,8 @@ void Simulation::IntegrateRk4(double h) {
     std::memcpy(s + 18, v->current, 6 * sizeof(double));
     std::memcpy(s + 24, v->added_mass, 36 * sizeof(double));
     if (!v->rk4) continue;
-    Eigen::Matrix3d R;
-    v->body->ReadPose(&v->p0, &R, &v->nu0);
-    const Eigen::Quaterniond q(R);
+    // p0, R0, nu0: read with the state at the start of Step (nothing moved the body since).
+    const Eigen::Quaterniond q(v->R0);
     v->q0 = Eigen::Vector4d(q.w(), q.x(), q.y(), q.z());
     if (v->entry->spec.planar) v->nu0[FATHOM_W - 6] = v->nu0[FATHOM_P - 6] = v->nu0[FATHOM_Q - 6] = 0.0;
     v->p = v->p0;
@@ -862,12 +905,17 @@ void Simulation::IntegrateRk4(double h) {
   }
 }
 
+void Simulation::SyncBodies() {
+  for (auto& v : vehicles_) v->body->Sync();
+}
+
 void Simulation::MarkContacts() {
   // A vehicle whose bounding box overlaps another body's is near contact: it
   // takes this step with Bullet's contact solver (Euler). One vehicle alone
   // cannot touch anything: no broad phase then.
   for (auto& v : vehicles_) v->in_contact = false;
   if (vehicles_.size() < 2 || spec().integrator != WorldSpec::Integrator::kRk4 || !spec().contacts) return;
+  SyncBodies();
   const btBroadphasePairArray& pairs = physics_->OverlappingPairs();
   for (int i = 0; i < pairs.size(); ++i) {
     const btBroadphaseProxy* pa = pairs[i].m_pProxy0;

@@ -143,6 +143,7 @@ class Simulation {
 
  private:
   struct VehicleRun;
+  struct PluginCall;
   class Environment;
 
   Simulation(std::shared_ptr<const Model> model, uint64_t seed, bool echo_warnings);
@@ -153,8 +154,11 @@ class Simulation {
   void RunPhase(int kind);
   // The environment phase at the step (stage 1) or at an RK4 stage (2-4) at time t.
   void RunEnvironment(double t, int stage);
-  // Throws PluginRuntimeError naming p if what it just wrote holds NaN or Inf.
-  void CheckOutputs(const PluginInstance& p, double t, const char* when = "") const;
+  // Throws PluginRuntimeError naming c's plugin if what it just wrote holds NaN or Inf.
+  void CheckOutputs(PluginCall& c, double t, const char* when = "");
+  // The outputs CheckOutputs checks after c's calls (the signals of its kind it holds).
+  void FindOutputs(PluginCall& c) const;
+  void SyncBodies();  // the RK4 poses into Bullet (before Bullet reads them)
   void MarkContacts();
   void IntegrateRk4(double h);
   void Observe(VehicleRun& v);
@@ -175,6 +179,10 @@ class Simulation {
   std::unique_ptr<Bus> world_bus_;
   std::vector<std::unique_ptr<VehicleRun>> vehicles_;
   std::vector<std::unique_ptr<PluginInstance>> world_plugins_;
+  // The call table: every instance with the outputs checked after its calls,
+  // and the world plugins of each kind (phase), in order.
+  std::vector<std::unique_ptr<PluginCall>> calls_;
+  std::vector<PluginCall*> world_phase_[FATHOM_KIND_ENVIRONMENT + 1];
   std::vector<unsigned char> configured_buses_;  // every bus right after configure (Reset restores it)
   uint64_t step_ = 0;
   bool finished_ = false;

@@ -114,22 +114,45 @@ class Restoring {
 
   void Step(const fathom::StepInfo&) {
     const Eigen::Vector3d p = Position();
-    const Eigen::Matrix3d R = Attitude();
-    const fathom::restoring::SubmergedState sub = AddForce(p, R);
+    const Attitude a = AttitudeOf();
+    const fathom::restoring::SubmergedState sub = AddForce(p, a);
     fraction_ = sub.fraction;
-    *potential_ += fathom::restoring::Potential(model_, sub, p, R);  // the host zeroes it each step
+    *potential_ += fathom::restoring::PotentialRow(model_, sub, p, a.row2);  // the host zeroes it each step
   }
   // The same wrench at an RK4 stage's state.
-  void Evaluate(const fathom::StageInfo&) const { AddForce(Position(), Attitude()); }
+  void Evaluate(const fathom::StageInfo&) const { AddForce(Position(), AttitudeOf()); }
 
  private:
+  // R_NED_FRD = Rzyx(roll, pitch, yaw): its third row (depends on roll and
+  // pitch only, the same expressions as Rzyx's), the full matrix only when
+  // the submersion needs it.
+  struct Attitude {
+    double roll, pitch, yaw;
+    Eigen::RowVector3d row2;
+    Eigen::Matrix3d R() const { return fathom::math::Rzyx(roll, pitch, yaw); }
+  };
   Eigen::Vector3d Position() const { return {state_[FATHOM_X], state_[FATHOM_Y], state_[FATHOM_Z]}; }
-  Eigen::Matrix3d Attitude() const {
-    return fathom::math::Rzyx(state_[FATHOM_ROLL], state_[FATHOM_PITCH], state_[FATHOM_YAW]);
+  Attitude AttitudeOf() const {
+    Attitude a{state_[FATHOM_ROLL], state_[FATHOM_PITCH], state_[FATHOM_YAW], {}};
+    const double cphi = std::cos(a.roll), sphi = std::sin(a.roll);
+    const double cth = std::cos(a.pitch), sth = std::sin(a.pitch);
+    a.row2 << -sth, cth * sphi, cth * cphi;
+    return a;
   }
-  fathom::restoring::SubmergedState AddForce(const Eigen::Vector3d& p, const Eigen::Matrix3d& R) const {
-    const fathom::restoring::SubmergedState sub = fathom::restoring::Submersion(model_, p, R);
-    const auto tau = fathom::restoring::RestoringWrench(model_, sub, R);
+  fathom::restoring::SubmergedState AddForce(const Eigen::Vector3d& p, const Attitude& a) const {
+    fathom::restoring::SubmergedState sub;
+    fathom::restoring::Vector6d tau;
+    // Wholly submerged, down = R' e_z is R's third row: exactly (R' e_z adds
+    // the other rows times zero) unless an element is zero (then the sign of
+    // that zero comes from the other rows).
+    if (fathom::restoring::WhollySubmerged(model_, p) && a.row2[0] != 0.0 && a.row2[1] != 0.0 && a.row2[2] != 0.0) {
+      sub.center_of_buoyancy = model_.r_b;
+      tau = fathom::restoring::RestoringWrenchDown(model_, sub, a.row2.transpose());
+    } else {
+      const Eigen::Matrix3d R = a.R();
+      sub = fathom::restoring::Submersion(model_, p, R);
+      tau = fathom::restoring::RestoringWrench(model_, sub, R);
+    }
     for (int i = 0; i < 6; ++i) wrench_[i] += tau[i];
     return sub;
   }

@@ -203,15 +203,20 @@ struct SubmergedState {
   Eigen::Vector3d center_of_buoyancy = Eigen::Vector3d::Zero();  // body FRD
 };
 
+// Whether Submersion is (1, r_b) at position p whatever the attitude: no
+// partial submersion, or deeper than the shapes' reach (wholly submerged at
+// any attitude, exactly what the shape-by-shape sum would find).
+inline bool WhollySubmerged(const RestoringModel& m, const Eigen::Vector3d& p) {
+  if (!m.partial || m.shapes.empty() || m.geo_volume <= 0.0) return true;
+  return m.surface - p.z() < -m.reach * (1 + 1e-12);
+}
+
 // Submerged fraction and centre of buoyancy at pose (p_NED, R_NED_FRD).
 inline SubmergedState Submersion(const RestoringModel& m, const Eigen::Vector3d& p, const Eigen::Matrix3d& R) {
   SubmergedState s;
   s.center_of_buoyancy = m.r_b;
-  if (!m.partial || m.shapes.empty() || m.geo_volume <= 0.0) return s;
+  if (WhollySubmerged(m, p)) return s;
   const double zeta = m.surface - p.z();
-  // Deeper than its reach: wholly submerged at any attitude, exactly (1, r_b),
-  // as the shape-by-shape sum below would find.
-  if (zeta < -m.reach * (1 + 1e-12)) return s;
   double v = 0.0;
   Eigen::Vector3d moment = Eigen::Vector3d::Zero();
   for (size_t i = 0; i < m.shapes.size(); ++i) {
@@ -226,14 +231,17 @@ inline SubmergedState Submersion(const RestoringModel& m, const Eigen::Vector3d&
 }
 
 // The restoring wrench on the body (body FRD at the origin), given the
-// submersion at attitude R.
-inline Vector6d RestoringWrench(const RestoringModel& m, const SubmergedState& s, const Eigen::Matrix3d& R) {
-  const Eigen::Vector3d down = R.transpose() * Eigen::Vector3d::UnitZ();
+// submersion and `down`, the NED vertical in body axes (R' e_z).
+inline Vector6d RestoringWrenchDown(const RestoringModel& m, const SubmergedState& s, const Eigen::Vector3d& down) {
   const Eigen::Vector3d f_w = m.W * down;
   const Eigen::Vector3d f_b = -m.B * s.fraction * down;
   Vector6d tau;
   tau << f_w + f_b, m.r_g.cross(f_w) + s.center_of_buoyancy.cross(f_b);
   return tau;
+}
+// The same at attitude R.
+inline Vector6d RestoringWrench(const RestoringModel& m, const SubmergedState& s, const Eigen::Matrix3d& R) {
+  return RestoringWrenchDown(m, s, R.transpose() * Eigen::Vector3d::UnitZ());
 }
 
 // The potential energy (J) that weight and buoyancy derive from, at pose
@@ -244,11 +252,16 @@ inline Vector6d RestoringWrench(const RestoringModel& m, const SubmergedState& s
 // part's centroid and B phi (z_B - z_s) = rho g times the integral of
 // (z - z_s) over the submerged volume); the energy ledger (sim/energy_ledger.h)
 // counts its change in place of this plugin's work.
+// `row2` is R's third row (the body axes' NED depth components).
+inline double PotentialRow(const RestoringModel& m, const SubmergedState& s, const Eigen::Vector3d& p,
+                           const Eigen::RowVector3d& row2) {
+  const double z_g = p.z() + row2.dot(m.r_g);
+  const double z_b = p.z() + row2.dot(s.center_of_buoyancy);
+  return -m.W * z_g + m.B * s.fraction * (z_b - m.surface);
+}
 inline double Potential(const RestoringModel& m, const SubmergedState& s, const Eigen::Vector3d& p,
                         const Eigen::Matrix3d& R) {
-  const double z_g = p.z() + R.row(2).dot(m.r_g);
-  const double z_b = p.z() + R.row(2).dot(s.center_of_buoyancy);
-  return -m.W * z_g + m.B * s.fraction * (z_b - m.surface);
+  return PotentialRow(m, s, p, R.row(2));
 }
 
 }  // namespace fathom::restoring

@@ -124,6 +124,7 @@ class QpAllocator {
     x_.setZero();
     t_prev_ = -1.0;
     repeat_ = false;
+    sol_current_ = false;
   }
   // Running state: the warm start (working set, last solution, last peak
   // bound) and the tau it solved. Everything else is configuration or
@@ -131,17 +132,21 @@ class QpAllocator {
   template <class S>
   void State(S& s) {
     s(status_, x_, t_prev_, last_tau_, repeat_);
+    sol_current_ = false;  // a cache, not state: recomputed after a load (or a save)
   }
 
   // Solves for tau_S (m); warm-started from the previous call.
   const QpSolution& Solve(const Eigen::VectorXd& tau) {
     if (tau.size() != T_.rows()) throw std::invalid_argument("tau has the wrong size");
+    // The same tau again after a repeat (below): that repeat's solution, its
+    // gradient and g_ are what this call would compute, to the bit.
+    if (sol_current_ && TauIsLast(tau)) return sol_;
+    sol_current_ = false;
     g_.noalias() = TtQ2_ * tau;
     sol_.iterations = 0;
     sol_.box_solves = 0;
     sol_.converged = true;
-    if (beta_ == 0.0 && repeat_ && last_tau_.size() == tau.size() &&
-        std::memcmp(last_tau_.data(), tau.data(), sizeof(double) * static_cast<size_t>(tau.size())) == 0) {
+    if (beta_ == 0.0 && repeat_ && TauIsLast(tau)) {
       // The tau of the last solve (a controller at a lower rate than the
       // allocator holds its output), from that solve's own solution: the
       // active-set method's first iteration would factorise the same free
@@ -153,6 +158,7 @@ class QpAllocator {
       sol_.iterations = 1;
       sol_.box_solves = 1;
       Finish(tau, std::numeric_limits<double>::infinity(), x_.cwiseAbs().maxCoeff());
+      sol_current_ = true;
       return sol_;
     }
     // Peak unconstrained: the box QP with the thrust limits only.
@@ -176,6 +182,10 @@ class QpAllocator {
   const QpSolution& solution() const { return sol_; }
 
  private:
+  bool TauIsLast(const Eigen::VectorXd& tau) const {
+    return last_tau_.size() == tau.size() &&
+           std::memcmp(last_tau_.data(), tau.data(), sizeof(double) * static_cast<size_t>(tau.size())) == 0;
+  }
   void BoxSolve(const Eigen::VectorXd& lo, const Eigen::VectorXd& hi) {
     const int it = box_.Solve(g_, lo, hi, &status_, &x_);
     ++sol_.box_solves;
@@ -423,6 +433,9 @@ class QpAllocator {
   double t_prev_ = -1.0;
   Eigen::VectorXd last_tau_;  // the tau x_ and status_ solve (beta = 0), when repeat_
   bool repeat_ = false;
+  // sol_ (and the gradient) are the repeat's for last_tau_: a further call
+  // with it returns them as they are. Not running state (State clears it).
+  bool sol_current_ = false;
   double m_strict_ = 0.0, m_tie_ = 0.0;
   QpSolution sol_;
 };
