@@ -59,7 +59,7 @@ PluginInstance::PluginInstance(const Model& model, const PluginModel& plugin, Pl
       env_(env),
       desc_(plugin.library->desc),
       label_(plugin.Label(vehicle_ ? vehicle_->spec.name : std::string())),
-      due_magic_(UINT64_MAX / plugin.period + 1) {
+      period_(plugin.period) {
   std::memset(&host_, 0, sizeof host_);
   host_.struct_size = sizeof host_;
   host_.ctx = this;

@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "sim/divisible.h"
 #include "sim/model.h"
 
 namespace fathom {
@@ -72,12 +73,8 @@ class PluginInstance {
   void LoadState(StateReader& in);
 
   int kind() const { return plugin_.kind(); }
-  // Whether it runs at `step` (step % period == 0): below 2^32 steps by
-  // Lemire's divisibility test (a multiplication, no division).
-  bool Due(uint64_t step) const {
-    return step >> 32 == 0 && plugin_.period >> 32 == 0 ? step * due_magic_ <= due_magic_ - 1
-                                                        : step % plugin_.period == 0;
-  }
+  // Whether it runs at `step` (step % period == 0, sim/divisible.h).
+  bool Due(uint64_t step) const { return period_.Divides(step); }
   // The bus signals it was given (fathom_host::signal), in order, with their sizes.
   const std::vector<std::pair<const double*, int>>& signals() const { return signals_; }
   const double* wrench_out() const { return wrench_out_; }
@@ -119,7 +116,7 @@ class PluginInstance {
   std::string label_;  // Label(), also what sim/plugin_call.h names while the instance runs
   fathom_host host_;
   void* self_ = nullptr;
-  uint64_t due_magic_;  // 2^64 / period + 1 (mod 2^64): Due's divisibility test
+  Divisor period_;  // plugin_.period
   std::vector<std::pair<const double*, int>> signals_;
   double wrench_out_[6] = {0, 0, 0, 0, 0, 0};  // controllers: the held output (running state)
   bool publishes_potential_ = false;

@@ -112,6 +112,8 @@ struct Simulation::VehicleRun {
   std::vector<Column> columns;
   CsvLog log;
   std::vector<double> row;
+  // M_RB + M_A of this step (Observe forms it, the step factorises it).
+  Matrix6d M;
   // (M_RB + M_RB') / 2, the matrix C_RB(nu) nu is built from (math::CoriolisForce).
   Matrix6d M_RB_sym;
   // The factorisation of the last M_RB + M_A (a cache: NaN = none yet).
@@ -142,6 +144,7 @@ struct Simulation::PluginCall {
   };
   std::vector<Output> outputs;
   size_t signals_seen = 0;  // plugin->signals().size() when `outputs` were found
+  bool controller = false;  // checked by its held wrench instead
 };
 
 // What plugin instances reach of this simulation.
@@ -219,6 +222,7 @@ void Simulation::BuildBodies() {
 void Simulation::Build(bool echo_warnings) {
   const WorldSpec& w = model_->spec();
   env_ = std::make_unique<Environment>(this, echo_warnings);
+  log_period_ = Divisor(model_->log_period());
   world_bus_ = std::make_unique<Bus>();
   world_info_.name = w.name.c_str();
   world_info_.world_path = w.path.c_str();
@@ -273,6 +277,7 @@ void Simulation::Build(bool echo_warnings) {
   const auto add_call = [&](PluginInstance* p, std::vector<PluginCall*>* phase) {
     calls_.push_back(std::make_unique<PluginCall>());
     calls_.back()->plugin = p;
+    calls_.back()->controller = p->kind() == FATHOM_KIND_CONTROLLER;
     if (p->kind() >= FATHOM_KIND_SENSOR && p->kind() <= FATHOM_KIND_ENVIRONMENT) phase[p->kind()].push_back(calls_.back().get());
   };
   for (auto& p : world_plugins_) add_call(p.get(), world_phase_);
@@ -593,7 +598,7 @@ bool Simulation::Step() {
   RunEnvironment(time(), 1);
   for (auto& v : vehicles_) Observe(*v);
   // Record: the state at t with everything computed for the step that starts at t.
-  if (step_ % model_->log_period() == 0)
+  if (log_period_.Divides(step_))
     for (auto& v : vehicles_) {
       if (!v->log.is_open()) continue;
       for (size_t i = 0; i < v->columns.size(); ++i) v->row[i] = *v->columns[i].value;
@@ -610,7 +615,7 @@ bool Simulation::Step() {
   for (auto& v : vehicles_) {
     // (M_RB + M_A) nu_dot = tau_ext - C_RB(nu) nu; M_A and the hydrodynamic
     // forces come from the environment plugins through the bus.
-    const Matrix6d M = v->entry->M_RB + Eigen::Map<const Eigen::Matrix<double, 6, 6, Eigen::RowMajor>>(v->added_mass);
+    const Matrix6d& M = v->M;  // formed by Observe from this step's M_A
     if (!(M.array() == v->M_factored.array()).all()) {
       v->lu.compute(M);
       v->M_factored = M;
@@ -713,29 +718,42 @@ void Simulation::FindOutputs(PluginCall& c) const {
 
 void Simulation::CheckOutputs(PluginCall& c, double t, const char* when) {
   const PluginInstance& p = *c.plugin;
+  // The common case (all finite) without a branch per value; the message
+  // only when something is not.
+  bool finite = true;
+  if (c.controller) {
+    for (int k = 0; k < 6; ++k) finite = finite && (!p.owned()[k] || std::isfinite(p.wrench_out()[k]));
+  } else {
+    if (c.signals_seen != p.signals().size()) FindOutputs(c);  // it asked for a signal after configure
+    const bool at_step = *when == '\0';
+    for (const PluginCall::Output& o : c.outputs) finite = finite && (!(at_step || o.at_stages) || AllFinite(o.x, o.n));
+  }
+  if (!finite) ReportOutputs(c, t, when);
+}
+
+void Simulation::ReportOutputs(const PluginCall& c, double t, const char* when) const {
+  const PluginInstance& p = *c.plugin;
   const auto fail = [&](const std::string& where, double x) {
     char buf[96];
     std::snprintf(buf, sizeof buf, " at t=%.9g s", t);
     throw PluginRuntimeError(spec().path + ": " + p.Label() + " wrote " + (std::isnan(x) ? "NaN" : "an infinite value") +
                              " to " + where + when + buf + " (every plugin output must be finite)");
   };
-  if (p.kind() == FATHOM_KIND_CONTROLLER) {
+  if (c.controller) {
     for (int k = 0; k < 6; ++k)
       if (p.owned()[k] && !std::isfinite(p.wrench_out()[k]))
         fail(std::string("its wrench ") + marine::kWrenchNames[k], p.wrench_out()[k]);
-    return;
   }
-  if (c.signals_seen != p.signals().size()) FindOutputs(c);  // it asked for a signal after configure
   const bool at_step = *when == '\0';
   for (const PluginCall::Output& o : c.outputs) {
-    // The common case (all finite) inline; the message only when something is not.
-    if (!(at_step || o.at_stages) || AllFinite(o.x, o.n)) continue;
+    if (c.controller || !(at_step || o.at_stages)) continue;
     for (int i = 0; i < o.n; ++i)
       if (!std::isfinite(o.x[i]))
         fail(std::string(o.signal) + " " + (o.names ? o.names[i] : std::to_string(i)) + " of vehicle '" +
                  o.vehicle->name() + "'",
              o.x[i]);
   }
+  throw std::logic_error("Simulation::ReportOutputs: every output of " + p.Label() + " is finite");
 }
 
 void Simulation::RunEnvironment(double t, int stage) {
@@ -933,8 +951,8 @@ void Simulation::MarkContacts() {
 
 void Simulation::Observe(VehicleRun& v) {
   const math::Vector6d nu = Eigen::Map<const math::Vector6d>(v.state + 6);
-  const Matrix6d M = v.entry->M_RB + Eigen::Map<const Eigen::Matrix<double, 6, 6, Eigen::RowMajor>>(v.added_mass);
-  const double kinetic = 0.5 * nu.dot(M * nu);
+  v.M = v.entry->M_RB + Eigen::Map<const Eigen::Matrix<double, 6, 6, Eigen::RowMajor>>(v.added_mass);
+  const double kinetic = 0.5 * nu.dot(v.M * nu);
   v.ledger.Observe(time(), kinetic, v.potential ? *v.potential : 0.0);
 }
 

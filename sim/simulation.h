@@ -35,6 +35,7 @@
 #include <string>
 #include <vector>
 
+#include "sim/divisible.h"
 #include "sim/energy_ledger.h"
 #include "sim/model.h"
 #include "sim/plugin_loader.h"
@@ -156,6 +157,7 @@ class Simulation {
   void RunEnvironment(double t, int stage);
   // Throws PluginRuntimeError naming c's plugin if what it just wrote holds NaN or Inf.
   void CheckOutputs(PluginCall& c, double t, const char* when = "");
+  [[noreturn]] void ReportOutputs(const PluginCall& c, double t, const char* when) const;
   // The outputs CheckOutputs checks after c's calls (the signals of its kind it holds).
   void FindOutputs(PluginCall& c) const;
   void SyncBodies();  // the RK4 poses into Bullet (before Bullet reads them)
@@ -184,6 +186,7 @@ class Simulation {
   std::vector<std::unique_ptr<PluginCall>> calls_;
   std::vector<PluginCall*> world_phase_[FATHOM_KIND_ENVIRONMENT + 1];
   std::vector<unsigned char> configured_buses_;  // every bus right after configure (Reset restores it)
+  Divisor log_period_{1};  // model_->log_period()
   uint64_t step_ = 0;
   bool finished_ = false;
   std::map<std::string, std::map<std::string, std::map<std::string, double>>> metrics_;

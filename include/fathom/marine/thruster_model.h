@@ -342,6 +342,7 @@ class ThrusterBank {
     set_point_.assign(n, 0.0);
     thrust_ = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(n));
     delay_.Reset();
+    memo_ = false;
   }
   // Running state: the rotor speeds n(t + dt) and the delayed commands. rpm(),
   // thrust() and the set-points are rewritten by every Step before they are
@@ -349,6 +350,7 @@ class ThrusterBank {
   template <class S>
   void State(S& s) {
     s(state_, delay_);
+    memo_ = false;
   }
 
   // One step at time t of length dt with commands cmd[0..n-1]; returns the body
@@ -359,6 +361,7 @@ class ThrusterBank {
         throw std::domain_error("thruster_cmd[" + std::to_string(i) + "] (thruster " + std::to_string(i + 1) +
                                 ") is not a finite number");
     const double* c = delay_.Apply(t, cmd, 1e-6 * dt);
+    memo_ = false;
     // First-order rotors with one time constant share one exp(-dt / tau)
     // (the value FirstOrderStep computes).
     double tau = 0.0, decay = 0.0;
@@ -389,6 +392,8 @@ class ThrusterBank {
   // rotor dynamics instead of n(t0) held over the step. Changes nothing and
   // allocates nothing (safe in a const stage evaluation).
   Vector6d WrenchAt(double elapsed) const {
+    // RK4's two mid-point stages ask for the same time: the second gets the first's wrench.
+    if (memo_ && elapsed == memo_elapsed_) return memo_w_;
     Vector6d w = Vector6d::Zero();
     // First-order rotors with one time constant (the usual bank) share one
     // exp(-elapsed / tau).
@@ -407,6 +412,9 @@ class ThrusterBank {
       }
       w += th.curve.Thrust(n) * T_.col(static_cast<Eigen::Index>(i));
     }
+    memo_ = true;
+    memo_elapsed_ = elapsed;
+    memo_w_ = w;
     return w;
   }
 
@@ -430,6 +438,11 @@ class ThrusterBank {
   ConfigurationMatrix T_;
   std::vector<double> state_, rpm_, set_point_;
   Eigen::VectorXd thrust_;
+  // The last WrenchAt since Step (a cache of a pure function of the bank's
+  // state and `elapsed`, not state: Step, Reset and State drop it).
+  mutable bool memo_ = false;
+  mutable double memo_elapsed_ = 0.0;
+  mutable Vector6d memo_w_ = Vector6d::Zero();
 };
 
 // ---- Thrust tables (CSV text -> curve). Pure: the adapter reads the file.
