@@ -102,6 +102,7 @@ struct Simulation::VehicleRun {
   bool in_contact = false;
   Eigen::Vector3d p0, p, dp_sum;
   Eigen::Vector4d q0, q, dq_sum;
+  Eigen::Matrix3d Rq;  // R(q) of the stage state
   math::Vector6d nu0, nu, dnu_sum;
   double saved[12 + 6 + 6 + 36];
   double before[6];  // the wrench before an environment plugin runs (RunEnvironment)
@@ -836,11 +837,12 @@ void Simulation::IntegrateRk4(double h) {
   static constexpr double kA[4] = {0.0, 0.5, 0.5, 1.0};
   static constexpr double kB[4] = {1.0 / 6.0, 1.0 / 3.0, 1.0 / 3.0, 1.0 / 6.0};
   const double t = time();
-  const auto derivative = [](const VehicleRun& v, const Eigen::Vector3d& lin, Eigen::Vector3d* dp,
-                             Eigen::Vector4d* dq) {
+  // R = R(v.q) (the caller forms it once per stage).
+  const auto derivative = [](const VehicleRun& v, const Eigen::Matrix3d& R, const Eigen::Vector3d& lin,
+                             Eigen::Vector3d* dp, Eigen::Vector4d* dq) {
     const Eigen::Vector3d w = v.nu.tail<3>();
     const Eigen::Vector4d& q = v.q;  // w x y z
-    *dp = frames::RotationFromQuaternion(q) * lin;
+    *dp = R * lin;
     *dq = 0.5 * Eigen::Vector4d(-q[1] * w[0] - q[2] * w[1] - q[3] * w[2], q[0] * w[0] + q[2] * w[2] - q[3] * w[1],
                                 q[0] * w[1] + q[3] * w[0] - q[1] * w[2], q[0] * w[2] + q[1] * w[1] - q[2] * w[0]);
   };
@@ -862,7 +864,7 @@ void Simulation::IntegrateRk4(double h) {
     // Stage 1.
     Eigen::Vector3d dp;
     Eigen::Vector4d dq;
-    derivative(*v, v->nu.head<3>(), &dp, &dq);
+    derivative(*v, frames::RotationFromQuaternion(v->q), v->nu.head<3>(), &dp, &dq);
     const math::Vector6d dnu = Eigen::Map<const math::Vector6d>(v->accel);
     v->dp_sum = kB[0] * dp;
     v->dq_sum = kB[0] * dq;
@@ -878,7 +880,8 @@ void Simulation::IntegrateRk4(double h) {
     for (auto& v : vehicles_) {
       if (!v->rk4) continue;
       // The stage state on the bus, as the host reads a state (planar: level at its depth).
-      const Eigen::Vector3d rpy = frames::RpyFromRotation(frames::RotationFromQuaternion(v->q));
+      v->Rq = frames::RotationFromQuaternion(v->q);
+      const Eigen::Vector3d rpy = frames::RpyFromRotation(v->Rq);
       for (int k = 0; k < 3; ++k) {
         v->state[k] = v->p[k];
         v->state[3 + k] = rpy[k];
@@ -894,7 +897,7 @@ void Simulation::IntegrateRk4(double h) {
       if (!v->rk4) continue;
       Eigen::Vector3d dp;
       Eigen::Vector4d dq;
-      derivative(*v, v->nu.head<3>(), &dp, &dq);
+      derivative(*v, v->Rq, v->nu.head<3>(), &dp, &dq);  // v->q is the stage's still
       const math::Vector6d dnu = Acceleration(*v, v->nu, v->wrench);
       const double b = kB[stage - 1];
       v->dp_sum += b * dp;
