@@ -31,18 +31,24 @@ namespace fs = std::filesystem;
 using math::Matrix6d;
 using marine::kStateNames;
 
-// Whether x[0..n) are all finite: a value is NaN or infinite exactly when its
-// exponent bits are all set. Integer operations without a branch per value,
-// which the compiler vectorises (a floating-point sum cannot be reordered).
+// Whether x[0..n) are all finite: x - x is 0 for a finite x and NaN for NaN
+// or an infinity, and NaN is the one value unequal to itself. Two values per
+// vector operation (GCC's vector extension: SSE2 on x86-64, NEON on arm64),
+// the OR of the lane masks, no branch per value.
 inline bool AllFinite(const double* x, int n) {
-  constexpr uint64_t kExponent = 0x7ff0000000000000ull;
-  uint64_t bad = 0;
-  for (int i = 0; i < n; ++i) {
-    uint64_t bits;
-    std::memcpy(&bits, x + i, sizeof bits);
-    bad |= static_cast<uint64_t>((bits & kExponent) == kExponent);
+  typedef double V2 __attribute__((vector_size(16)));
+  typedef int64_t M2 __attribute__((vector_size(16)));
+  M2 bad = {0, 0};
+  int i = 0;
+  for (; i + 2 <= n; i += 2) {
+    V2 v;
+    std::memcpy(&v, x + i, sizeof v);
+    const V2 d = v - v;
+    bad |= d != d;
   }
-  return bad == 0;
+  int64_t any = bad[0] | bad[1];
+  if (i < n) any |= !std::isfinite(x[i]);
+  return any == 0;
 }
 
 // A saved state starts with these, then the model's fingerprint.
