@@ -31,24 +31,24 @@ namespace fs = std::filesystem;
 using math::Matrix6d;
 using marine::kStateNames;
 
-// Whether x[0..n) are all finite: x - x is 0 for a finite x and NaN for NaN
-// or an infinity, and NaN is the one value unequal to itself. Two values per
-// vector operation (GCC's vector extension: SSE2 on x86-64, NEON on arm64),
-// the OR of the lane masks, no branch per value.
+// Whether x[0..n) are all finite: a value is NaN or infinite exactly when its
+// exponent bits are all set, and then adding one to the exponent field carries
+// into the sign bit: four integer operations per value, no branch. One 8-byte
+// load per value on purpose: the values were just stored one by one by the
+// plugin, and a 16-byte vector load spanning two such stores cannot be
+// forwarded from the store buffer (it waits for them: measured slower).
+#if defined(__GNUC__) && !defined(__clang__)
+__attribute__((optimize("no-tree-vectorize")))
+#endif
 inline bool AllFinite(const double* x, int n) {
-  typedef double V2 __attribute__((vector_size(16)));
-  typedef int64_t M2 __attribute__((vector_size(16)));
-  M2 bad = {0, 0};
-  int i = 0;
-  for (; i + 2 <= n; i += 2) {
-    V2 v;
-    std::memcpy(&v, x + i, sizeof v);
-    const V2 d = v - v;
-    bad |= d != d;
+  constexpr uint64_t kExponent = 0x7ff0000000000000ull, kExponentOne = 0x0010000000000000ull;
+  uint64_t carry = 0;
+  for (int i = 0; i < n; ++i) {
+    uint64_t bits;
+    std::memcpy(&bits, x + i, sizeof bits);
+    carry |= (bits & kExponent) + kExponentOne;
   }
-  int64_t any = bad[0] | bad[1];
-  if (i < n) any |= !std::isfinite(x[i]);
-  return any == 0;
+  return carry >> 63 == 0;
 }
 
 // A saved state starts with these, then the model's fingerprint.
