@@ -44,6 +44,7 @@ target_link_libraries(test_plugin_lifetime PRIVATE ${CMAKE_DL_LIBS})
 fathom_test(test_contact sim/test_contact.cc)
 # Issue 18: a step allocates nothing (counting operator new/delete and malloc in this binary).
 fathom_test(test_step_allocations sim/test_step_allocations.cc)
+fathom_test(test_divisible sim/test_divisible.cc)
 fathom_test(test_input_files sim/test_input_files.cc)
 fathom_test_plugin(test_nan_ctrl sim/plugins/nan_ctrl.cc)
 fathom_test_plugin(test_nan_env sim/plugins/nan_env.cc)

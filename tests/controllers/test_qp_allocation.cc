@@ -9,10 +9,12 @@
 #include <fathom/marine/configuration_matrix.h>
 #include <fathom/marine/pseudo_inverse.h>
 #include <fathom/signals.h>
+#include <fathom/state.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <functional>
 #include <random>
 #include <string>
@@ -467,6 +469,39 @@ TEST(QpAllocator, WarmStartGivesTheSameAnswerAsColdStart) {
   }
   EXPECT_LT(total_warm, total_cold);
   EXPECT_LT(static_cast<double>(total_warm) / 200.0, 1.6);
+}
+
+TEST(QpAllocator, AHeldTauGivesWhatTheRepeatComputesToTheBit) {
+  // A controller at 10 Hz holds tau for the allocator's 100 calls in between:
+  // from the third call on, the allocator returns its last repeat's solution
+  // (a cache, not state). `fresh` has it dropped before every call (State, as
+  // a save does), so it runs the repeat path each time: every field must be
+  // the same bits.
+  const Thrusters& b = BlueRov();
+  const VectorXd w = VectorXd::Ones(8), q = Vec({2000, 200, 200, 200, 200, 20});
+  QpAllocator held(b.T, w, q, 0.0, b.lo, b.hi), fresh(b.T, w, q, 0.0, b.lo, b.hi);
+  std::mt19937 rng(5);
+  VectorXd tau = RandomTau(&rng, b.T, b.lo, b.hi, 1.5);  // saturates some thrusters
+  const auto same = [](const VectorXd& a, const VectorXd& c) {
+    return a.size() == c.size() && std::memcmp(a.data(), c.data(), sizeof(double) * a.size()) == 0;
+  };
+  for (int k = 0; k < 60; ++k) {
+    if (k % 6 == 0) tau = RandomTau(&rng, b.T, b.lo, b.hi, 1.5);
+    std::vector<unsigned char> bytes;
+    fathom::StateWriter out(&bytes);
+    fresh.State(out);
+    const QpSolution& a = held.Solve(tau);
+    const QpSolution& c = fresh.Solve(tau);
+    ASSERT_TRUE(same(a.f, c.f) && same(a.s, c.s) && same(a.lambda_lo, c.lambda_lo) && same(a.lambda_hi, c.lambda_hi) &&
+                same(a.mu_lo, c.mu_lo) && same(a.mu_hi, c.mu_hi))
+        << "call " << k;
+    ASSERT_TRUE((a.flag.array() == c.flag.array()).all()) << k;
+    ASSERT_EQ(std::memcmp(&a.cost, &c.cost, sizeof a.cost), 0) << k;
+    ASSERT_EQ(std::memcmp(&a.fbar, &c.fbar, sizeof a.fbar), 0) << k;
+    ASSERT_EQ(a.iterations, c.iterations) << k;
+    ASSERT_EQ(a.converged, c.converged) << k;
+    if (k % 6 >= 1) EXPECT_EQ(a.iterations, 1) << "a repeat takes one iteration, call " << k;
+  }
 }
 
 TEST(QpAllocator, RefusesBadWeightsAndLimits) {
