@@ -120,6 +120,19 @@ def main():
     cores = os.cpu_count()
     if args.step is None:
         args.step = fathom.World(WORLD).dt
+    # One vehicle against 100 in one world, first, in a process that has not run the vector envs
+    # yet (after them, single runs of this pair varied between 1.27x and 1.6x), as 3 pairs.
+    d = tempfile.mkdtemp()
+    full = ['<plugin file="thrusters" command="thrust"/>', '<plugin file="hydrodynamics"/>', '<plugin file="restoring"/>']
+    pairs = []
+    for _ in range(3):
+        c1 = world_step_cost(world_with(1, full, args.step, os.path.join(d, "one.world")), 1, args.seconds)
+        c100 = world_step_cost(world_with(100, full, args.step, os.path.join(d, "hundred.world")), 100, args.seconds)
+        pairs.append((c1, c100))
+    c1, c100 = sorted(pairs, key=lambda p: p[1] / p[0])[1]
+    ranges = "1: %.3g-%.3g us, 100: %.3g-%.3g us" % (min(p[0] for p in pairs) * 1e6, max(p[0] for p in pairs) * 1e6,
+                                                      min(p[1] for p in pairs) * 1e6, max(p[1] for p in pairs) * 1e6)
+    per_vehicle = (c1 * 1e6, c100 * 1e6, c100 / c1, ranges)
     print("fathom.VectorEnv on %d cores, physics step %g s, thrust actions at 10 Hz" % (cores, args.step))
     print("| N | threads | vehicle-steps/s | aggregate RTF (vehicle-s per s) | speed-up 1->2 threads |")
     print("|---|---|---|---|---|")
@@ -135,12 +148,8 @@ def main():
         print("\nN = 64, %s: VectorEnv.step() %.3g ms, of which C++ (GIL released) %.3g ms: Python's share %.2f %%"
               % (task or "raw thrust actions", t_all * 1e3, t_core * 1e3, 100 * share))
 
-    d = tempfile.mkdtemp()
-    full = ['<plugin file="thrusters" command="thrust"/>', '<plugin file="hydrodynamics"/>', '<plugin file="restoring"/>']
-    c1 = world_step_cost(world_with(1, full, args.step, os.path.join(d, "one.world")), 1, args.seconds)
-    c100 = world_step_cost(world_with(100, full, args.step, os.path.join(d, "hundred.world")), 100, args.seconds)
-    print("\nper vehicle-step: 1 vehicle %.3g us, 100 vehicles in one world %.3g us (%.2fx)"
-          % (c1 * 1e6, c100 * 1e6, c100 / c1))
+    print("\nper vehicle-step: 1 vehicle %.3g us, 100 vehicles in one world %.3g us (%.2fx; median of 3 pairs,"
+          " measured first, before any VectorEnv: the ranges %s)" % per_vehicle)
 
     print("\nwhere a physics step goes (one vehicle, World.step):")
     print("| configuration | us per step | added |")
