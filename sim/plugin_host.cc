@@ -3,6 +3,7 @@
 #include <fathom/signals.h>
 #include <fathom/text.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -243,7 +244,10 @@ double* PluginInstance::SignalCb(void* ctx, const char* name, int32_t size) {
     return nullptr;
   }
   double* p = bus->Get(n, size);
-  if (p) self->signals_.emplace_back(p, size);
+  // Once per signal: a plugin may ask again at every step (the pointer stays
+  // valid), which must neither grow the list nor redo the output table.
+  if (p && std::find(self->signals_.begin(), self->signals_.end(), p) == self->signals_.end())
+    self->signals_.push_back(p);
   if (n == FATHOM_SIG_POTENTIAL && self->plugin_.vehicle >= 0) self->publishes_potential_ = true;
   if (!p)
     self->AddError(nullptr, 0,

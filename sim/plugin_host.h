@@ -75,8 +75,8 @@ class PluginInstance {
   int kind() const { return plugin_.kind(); }
   // Whether it runs at `step` (step % period == 0, sim/divisible.h).
   bool Due(uint64_t step) const { return period_.Divides(step); }
-  // The bus signals it was given (fathom_host::signal), in order, with their sizes.
-  const std::vector<std::pair<const double*, int>>& signals() const { return signals_; }
+  // The bus signals it was given (fathom_host::signal), each once, in the order first asked for.
+  const std::vector<const double*>& signals() const { return signals_; }
   const double* wrench_out() const { return wrench_out_; }
   // Controllers, after each Step: the first time its output is nonzero on a
   // DOF it does not own (which never reaches the vehicle), warns once on
@@ -117,7 +117,7 @@ class PluginInstance {
   fathom_host host_;
   void* self_ = nullptr;
   Divisor period_;  // plugin_.period
-  std::vector<std::pair<const double*, int>> signals_;
+  std::vector<const double*> signals_;
   double wrench_out_[6] = {0, 0, 0, 0, 0, 0};  // controllers: the held output (running state)
   bool publishes_potential_ = false;
   bool warned_unowned_ = false;  // not running state: a reset or restore does not repeat the warning

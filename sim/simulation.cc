@@ -692,8 +692,8 @@ void Simulation::FindOutputs(PluginCall& c) const {
   c.signals_seen = p.signals().size();
   const auto add = [&](const VehicleRun& v, const double* x, int n, const char* signal, const char* const* names,
                        bool at_stages) {
-    for (const auto& held : p.signals())
-      if (held.first == x) {
+    for (const double* held : p.signals())
+      if (held == x) {
         c.outputs.push_back({x, n, signal, names, &v, at_stages});
         return;
       }
